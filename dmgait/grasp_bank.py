@@ -1,0 +1,83 @@
+"""A bank of grasps on disk, built once and keyed by what it depends on.
+
+A bank is an `.npz` of simulator states plus a key: a hash of the compiled model
+and of the sampler's parameters. Loading checks the key; a bank with another key
+is rebuilt, and a file that cannot be read is rebuilt with a warning. Writes go
+to a temporary file that is renamed into place, so a reader never sees half a
+bank and an interrupted build leaves the old file intact.
+"""
+
+import hashlib
+import json
+import os
+import pathlib
+import tempfile
+import warnings
+
+import mujoco
+import numpy as np
+
+_ARRAYS = ('qpos', 'qvel', 'ctrl', 'contacts')
+
+
+def default_dir() -> pathlib.Path:
+  """`$DMGAIT_CACHE`, or `~/.cache/dmgait`, followed by `grasps/`."""
+  root = os.environ.get('DMGAIT_CACHE') or pathlib.Path.home() / '.cache' / 'dmgait'
+  return pathlib.Path(root) / 'grasps'
+
+
+def model_key(model: mujoco.MjModel, params: dict) -> str:
+  """A hash of the compiled model's binary and of the sampler's parameters."""
+  buffer = np.zeros(mujoco.mj_sizeModel(model), np.uint8)
+  mujoco.mj_saveModel(model, None, buffer)
+  digest = hashlib.sha256(buffer.tobytes())
+  digest.update(json.dumps(params, sort_keys=True).encode())
+  return digest.hexdigest()
+
+
+def _read(path, key):
+  """Returns the bank at `path` if it holds `key`, None if it holds another."""
+  with np.load(path, allow_pickle=False) as bank:
+    if str(bank['key']) != key:
+      return None
+    arrays = {name: bank[name] for name in _ARRAYS}
+    arrays['attempts'] = int(bank['attempts'])
+  if not len(arrays['qpos']) or any(
+      len(arrays[name]) != len(arrays['qpos']) for name in _ARRAYS):
+    raise ValueError('arrays of different lengths')
+  return arrays
+
+
+def _write(path, key, bank):
+  path.parent.mkdir(parents=True, exist_ok=True)
+  fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name, suffix='.tmp')
+  try:
+    with os.fdopen(fd, 'wb') as f:
+      np.savez(f, key=np.array(key), **bank)
+    os.replace(tmp, path)
+  except BaseException:
+    os.unlink(tmp)
+    raise
+
+
+def load_or_build(path, key, build):
+  """Returns the bank at `path` for `key`, building and saving it if needed.
+
+  Args:
+    path: where the bank lives.
+    key: what the bank must have been built from (`model_key`).
+    build: a callable returning a dict with arrays `qpos`, `qvel`, `ctrl`,
+      `contacts` (one row per grasp) and the int `attempts`.
+  """
+  path = pathlib.Path(path)
+  if path.exists():
+    try:
+      bank = _read(path, key)
+    except Exception as e:  # A truncated or foreign file: any read error.
+      warnings.warn(f'Grasp bank {path} is unreadable ({e!r}); rebuilding it.')
+    else:
+      if bank is not None:
+        return bank
+  bank = build()
+  _write(path, key, bank)
+  return bank

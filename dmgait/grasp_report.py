@@ -1,0 +1,64 @@
+"""Reports on the initial-state distributions: SGS acceptance, contacts, stability.
+
+    python -m dmgait.grasp_report --axis z --grasps 100
+
+For each object: the SGS acceptance rate and fingertip-contact histogram of its
+bank, the share of banked grasps still holding the object after `--hold`
+seconds of zero action, and whether the fixed five-finger grasp holds for the
+whole episode.
+"""
+
+from absl import app
+from absl import flags
+import numpy as np
+
+from dmgait import objects
+from dmgait import suite
+from dmgait import task
+
+_AXIS = flags.DEFINE_enum('axis', 'z', ['x', 'y', 'z'], 'Axis of the tasks to report.')
+_GRASPS = flags.DEFINE_integer('grasps', 100, 'Banked grasps to test for stability.')
+_HOLD = flags.DEFINE_float('hold', 10.0, 'Seconds of zero action a grasp must survive.')
+_SHAPES = flags.DEFINE_list('shapes', list(objects.SHAPES), 'Objects to report.')
+
+
+def seconds_held(env, limit):
+  """Runs zero actions from the current reset; returns seconds until the drop."""
+  zero = np.zeros(env.action_spec().shape)
+  steps = int(round(limit / env.control_timestep()))
+  for step in range(steps):
+    if env.step(zero).last() and env.task.grasp_state.dropped:
+      return step * env.control_timestep()
+  return limit
+
+
+def main(argv):
+  del argv  # Unused.
+  print(f'{"task":24s} {"accept":>7s}  contacts 0..5 of banked grasps'
+        f'   held {_HOLD.value:g} s   fixed grasp held')
+  for shape in _SHAPES.value:
+    name = f'gait_{shape}_{_AXIS.value}'
+    env = suite.load('hand', name, task_kwargs=dict(random=0))
+    env.reset()
+    sampler = env.task.initializer
+    bank = sampler.bank
+    held = 0
+    count = min(_GRASPS.value, len(bank['qpos']))
+    for i in range(count):
+      env.reset()
+      for field in ('qpos', 'qvel', 'ctrl'):  # Grasp i, not a random draw.
+        getattr(env.physics.data, field)[:] = bank[field][i]
+      env.physics.forward()
+      held += seconds_held(env, _HOLD.value) >= _HOLD.value
+    fixed = suite.load('hand', name, task_kwargs=dict(random=0, init='fixed'))
+    fixed.reset()
+    fixed_held = seconds_held(fixed, task.TIME_LIMIT)
+    histogram = ' '.join(f'{n:4d}' for n in sampler.contact_histogram)
+    print(f'{name:24s} {sampler.acceptance_rate:7.1%}  {histogram}'
+          f'      {held / count:6.1%} of {count}    {fixed_held:.1f} s')
+    env.close()
+    fixed.close()
+
+
+if __name__ == '__main__':
+  app.run(main)

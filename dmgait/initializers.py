@@ -1,0 +1,289 @@
+"""Initial states: Stable Grasp Sampling (the paper's Alg. 1) and its fixed baseline.
+
+Both place the object, put each fingertip at a target by inverse kinematics, set
+joint positions and set-points alike, and let the physics settle for `t_s`
+seconds; the soft contacts resolve any overlap. SGS draws many such grasps into
+a bank on disk, so a reset only copies a stored state and never recompiles.
+"""
+
+import mujoco
+import numpy as np
+from dm_control import composer
+
+from dmgait import grasp
+from dmgait import grasp_bank
+from dmgait import inverse_kinematics
+
+
+# Bump when the sampling code changes, so banks on disk are rebuilt.
+_ALGORITHM_VERSION = 1
+# Objects' geoms alone are in geom group 2 (xml/objects/common.xml).
+_OBJECT_GROUP = np.array([0, 0, 1, 0, 0, 0], np.uint8)
+_RAY_NUDGES = np.concatenate([np.zeros((1, 3)), 1e-6 * np.eye(3)])
+
+
+def _axis_angle_quat(axis, angle):
+  quat = np.zeros(4)
+  mujoco.mju_axisAngle2Quat(quat, np.asarray(axis, float), angle)
+  return quat
+
+
+def _mul_quat(a, b):
+  out = np.zeros(4)
+  mujoco.mju_mulQuat(out, a, b)
+  return out
+
+
+class _SettledGrasps(composer.Initializer):
+  """Resets to one of a set of settled grasps; subclasses say how the set is made."""
+
+  def __init__(self, hand, obj, axis, settle_time):
+    self._hand = hand
+    self._object = obj
+    self._axis = np.asarray(axis, float) / np.linalg.norm(axis)
+    self._settle_time = float(settle_time)
+    self._bank = None
+    self._bank_key = None
+    self._compiled = False
+
+  @property
+  def bank(self):
+    """The grasps, loaded or built at the first reset: arrays `qpos`, `qvel`, `ctrl`, `contacts` and int `attempts`."""
+    return self._bank
+
+  @property
+  def acceptance_rate(self):
+    return len(self._bank['qpos']) / self._bank['attempts']
+
+  @property
+  def contact_histogram(self):
+    """How many grasps have 0, 1, ..., 5 fingertips on the object."""
+    return np.bincount(self._bank['contacts'], minlength=len(self._hand.fingertips) + 1)
+
+  def _params(self):
+    """Everything besides the compiled model that the grasps depend on."""
+    return dict(kind=type(self).__name__, version=_ALGORITHM_VERSION, axis=self._axis.round(9).tolist(),
+                settle_time=self._settle_time)
+
+  def after_compile(self, physics, random_state):
+    """Marks the grasps for a check against the newly compiled model.
+
+    The check waits for the first reset: composer runs the task's hooks before
+    the entities', whose model indices the grasps need.
+    """
+    del physics, random_state  # Used at the next reset.
+    self._compiled = True
+
+  def _prepare(self, physics):
+    self._compiled = False
+    key = grasp_bank.model_key(physics.model.ptr, self._params())
+    if key == self._bank_key:  # The same model, recompiled: keep the bank.
+      return
+    self._monitor = grasp.GraspMonitor(self._hand, self._object)
+    self._monitor.after_compile(physics)
+    self._ik = inverse_kinematics.FingertipIK(physics, self._hand)
+    self._hand_qpos = np.array(physics.bind(self._hand.joints).qposadr)
+    self._object_qpos = self._object.qpos_address
+    frame = physics.bind(self._hand.palm_frame)
+    self._frame_pos = frame.xpos.copy()
+    self._frame_rot = frame.xmat.reshape(3, 3).copy()
+    self._frame_quat = np.zeros(4)
+    mujoco.mju_mat2Quat(self._frame_quat, frame.xmat.copy())
+    self._geom_id = np.zeros(1, np.int32)
+    self._scratch = mujoco.MjData(physics.model.ptr)
+    self._tip_radius = float(physics.bind(self._hand.fingertips[0]).size[0])
+    self._bank = self._make_bank(physics, key)
+    self._bank_key = key
+
+  def _make_bank(self, physics, key):
+    raise NotImplementedError
+
+  def touching_distances(self, physics, object_position, object_quaternion,
+                         directions):
+    """Distances from the object's centre at which a fingertip centre touches it.
+
+    Casts a ray at the posed object along each direction (hand frame), so a cube
+    is farther at its corners than at its faces.
+    """
+    data = self._scratch
+    start = self._object_qpos
+    data.qpos[start:start + 3] = self._frame_pos + self._frame_rot @ object_position
+    data.qpos[start + 3:start + 7] = _mul_quat(self._frame_quat, object_quaternion)
+    mujoco.mj_kinematics(physics.model.ptr, data)
+    centre = data.qpos[start:start + 3].copy()
+    far = 1.0  # Well outside any object.
+    distances = []
+    for direction in directions @ self._frame_rot.T:
+      hit = -1.0
+      # A ray through an exact edge or vertex of a mesh can slip past it:
+      # nudge it by a microradian until it hits.
+      for nudge in _RAY_NUDGES:
+        ray = direction + nudge
+        ray /= np.linalg.norm(ray)
+        hit = mujoco.mj_ray(physics.model.ptr, data, centre + far * ray, -ray,
+                            _OBJECT_GROUP, 1, -1, self._geom_id)
+        if hit >= 0:
+          break
+      if hit < 0:
+        raise RuntimeError(f'No ray from outside hits the {self._object.shape}.')
+      distances.append(far - hit + self._tip_radius)
+    return np.array(distances)
+
+  def settle(self, physics, object_position, object_quaternion, fingertip_targets):
+    """Places a grasp given in the hand frame, settles it and returns its state.
+
+    Args:
+      physics: the simulation; its state is overwritten.
+      object_position: the object's centre.
+      object_quaternion: the object's orientation.
+      fingertip_targets: (5, 3) fingertip sphere centres.
+
+    Returns:
+      The settled `grasp.GraspState`.
+    """
+    targets = self._frame_pos + fingertip_targets @ self._frame_rot.T
+    q = self._ik.solve(targets)
+    with physics.reset_context():
+      physics.data.qpos[self._hand_qpos] = q
+      self._hand.set_joint_setpoints(physics, q)
+      physics.data.qpos[self._object_qpos:self._object_qpos + 3] = (
+          self._frame_pos + self._frame_rot @ object_position)
+      physics.data.qpos[self._object_qpos + 3:self._object_qpos + 7] = _mul_quat(
+          self._frame_quat, object_quaternion)
+    physics.step(round(self._settle_time / physics.timestep()))
+    return self._monitor.read(physics)
+
+  def __call__(self, physics, random_state):
+    if self._compiled:
+      self._prepare(physics)
+    i = random_state.randint(len(self._bank['qpos']))
+    physics.data.qpos[:] = self._bank['qpos'][i]
+    physics.data.qvel[:] = self._bank['qvel'][i]
+    physics.data.ctrl[:] = self._bank['ctrl'][i]
+    physics.forward()
+
+
+def _snapshot(physics, state):
+  return dict(qpos=physics.data.qpos.copy(), qvel=physics.data.qvel.copy(),
+              ctrl=physics.data.ctrl.copy(), contacts=state.num_contacts)
+
+
+def _stack(rows, attempts):
+  bank = {name: np.stack([row[name] for row in rows]) for name in rows[0]}
+  bank['attempts'] = attempts
+  return bank
+
+
+class StableGraspSampler(_SettledGrasps):
+  """Stable Grasp Sampling: diverse settled grasps with at least `min_contacts`.
+
+  Object pose: the grasp centre plus Gaussian noise; orientation a uniform turn
+  about the task's axis of the object's canonical pose, then a small tilt about
+  a random perpendicular axis. Hand pose: each fingertip's centre drawn in an
+  annulus around the object, in that finger's sector, whose inner radius lies
+  inside the object and outer radius outside it, so that a fingertip is about
+  as likely to touch as to stay free.
+  """
+
+  def __init__(self, hand, obj, axis, bank_size=1000, settle_time=0.5,
+               min_contacts=2, annulus=(0.7, 1.3), sector=np.deg2rad(40.0),
+               height_spread=0.4, position_noise=0.005, max_tilt=0.15, seed=0,
+               cache_dir=None):
+    """Initializes the sampler.
+
+    Args:
+      hand: the `Hand`.
+      obj: the `Object`.
+      axis: the task's rotation axis in the hand frame.
+      bank_size: how many grasps the bank holds.
+      settle_time: t_s, how long (s) a sampled grasp settles before the test.
+      min_contacts: n_c,min, the fewest fingertips on the object to keep it.
+      annulus: inner and outer radius of the fingertip-centre annulus, in units
+        of the distance at which a fingertip centre touches the object in that
+        direction.
+      sector: width (rad) of each finger's sector of the annulus.
+      height_spread: each fingertip's direction from the object's centre rises
+        or falls by up to this slope.
+      position_noise: std (m) of the object's position about the grasp centre.
+      max_tilt: largest tilt (rad) of the object's axis away from the task axis.
+      seed: the seed of the bank; episodes draw from it with their own seed.
+      cache_dir: where banks are kept; `grasp_bank.default_dir()` if None.
+    """
+    super().__init__(hand, obj, axis, settle_time)
+    if bank_size < 1:
+      raise ValueError(f'bank_size must be at least 1, got {bank_size}.')
+    self._sampler = dict(
+        bank_size=int(bank_size), min_contacts=int(min_contacts),
+        annulus=[float(a) for a in annulus], sector=float(sector),
+        height_spread=float(height_spread), position_noise=float(position_noise),
+        max_tilt=float(max_tilt), seed=int(seed))
+    self._cache_dir = cache_dir
+
+  def _params(self):
+    return dict(super()._params(), **self._sampler)
+
+  def _make_bank(self, physics, key):
+    name = f'{self._object.shape}_{"_".join(f"{a:+.3f}" for a in self._axis)}.npz'
+    path = grasp_bank.default_dir() if self._cache_dir is None else self._cache_dir
+    return grasp_bank.load_or_build(
+        f'{path}/{name}', key, lambda: self._sample_bank(physics))
+
+  def _sample_bank(self, physics):
+    rng = np.random.RandomState(self._sampler['seed'])
+    rows, attempts = [], 0
+    while len(rows) < self._sampler['bank_size']:
+      attempts += 1
+      state = self.settle(physics, *self.sample_pose(physics, rng))
+      if state.num_contacts >= self._sampler['min_contacts'] and not state.dropped:
+        rows.append(_snapshot(physics, state))
+      if attempts > 100 * self._sampler['bank_size']:
+        raise RuntimeError(
+            f'Stable Grasp Sampling kept {len(rows)} of {attempts} grasps of the '
+            f'{self._object.shape}; the annulus or the hand cannot hold it.')
+    return _stack(rows, attempts)
+
+  def sample_pose(self, physics, rng):
+    """Draws (object position, object quaternion, fingertip targets), hand frame."""
+    s = self._sampler
+    position = np.array(grasp.GRASP_CENTRE) + rng.normal(0.0, s['position_noise'], 3)
+    turn = _axis_angle_quat(self._axis, rng.uniform(0.0, 2 * np.pi))
+    tilt_axis = np.cross(self._axis, rng.normal(size=3))
+    tilt = _axis_angle_quat(tilt_axis / np.linalg.norm(tilt_axis),
+                            rng.uniform(0.0, s['max_tilt']))
+    quaternion = _mul_quat(tilt, turn)
+    count = len(self._hand.fingertips)
+    azimuth = self._hand.finger_azimuths + rng.uniform(-0.5, 0.5, count) * s['sector']
+    height = rng.uniform(-1.0, 1.0, count) * s['height_spread']
+    directions = np.stack([np.cos(azimuth), np.sin(azimuth), height], axis=1)
+    directions /= np.linalg.norm(directions, axis=1, keepdims=True)
+    reach = rng.uniform(*s['annulus'], count) * self.touching_distances(
+        physics, position, quaternion, directions)
+    return position, quaternion, position + reach[:, None] * directions
+
+
+class FixedGrasp(_SettledGrasps):
+  """The paper's baseline: one grasp with all five fingertips on the object.
+
+  The object sits at the grasp centre in its canonical pose; each fingertip is
+  placed on the object's equator in its finger's direction, pressed a fraction
+  `press` of the touching distance into it, and the grasp is settled once.
+  """
+
+  def __init__(self, hand, obj, axis, settle_time=0.5, press=0.1):
+    super().__init__(hand, obj, axis, settle_time)
+    self._press = float(press)
+
+  def _make_bank(self, physics, key):
+    del key  # One grasp, built in well under a second: no need for a file.
+    position = np.array(grasp.GRASP_CENTRE)
+    quaternion = np.array([1.0, 0.0, 0.0, 0.0])
+    azimuth = self._hand.finger_azimuths
+    directions = np.stack([np.cos(azimuth), np.sin(azimuth), 0 * azimuth], axis=1)
+    reach = (1.0 - self._press) * self.touching_distances(
+        physics, position, quaternion, directions)
+    targets = position + reach[:, None] * directions
+    state = self.settle(physics, position, quaternion, targets)
+    if state.num_contacts < len(self._hand.fingertips) or state.dropped:
+      raise RuntimeError(f'The fixed grasp of the {self._object.shape} settled with '
+                         f'{state.num_contacts} fingertips on it; expected all.')
+    return _stack([_snapshot(physics, state)], attempts=1)

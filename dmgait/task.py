@@ -1,0 +1,204 @@
+"""The finger-gaiting task: turn the object about an axis of the hand (paper eq. 2).
+
+Reward per control step, with r_max = phi_max = 0.5:
+
+    r = min(r_max, w.k) * I[n_c >= 3 and phi <= phi_max and fingertips only]
+      + min(0, w.k)     * otherwise
+
+where w is the object's angular velocity in the hand frame, k the unit axis,
+phi the angle between w and k, and n_c the number of fingertips touching the
+object; "fingertips only" means no other part of the hand touches it.
+
+The episode ends with discount 0 when the object is dropped: it touches the palm
+or the table, or its centre strays out of the fingers' reach (`dmgait.grasp`).
+"""
+
+from dm_control import composer
+from dm_control.composer.observation import observable
+from dm_env import specs
+import numpy as np
+
+from dmgait import arena as arena_module
+from dmgait import grasp
+
+R_MAX = 0.5
+PHI_MAX = 0.5
+
+# Physics at 500 Hz: fingertip contacts on a 0.1 kg object stay stiff and stable
+# with the implicit-fast integrator. Control at 20 Hz, as Hora and MuJoCo
+# Playground's LEAP tasks, so one action moves the set-points for 25 physics
+# steps. 30 s episodes (600 steps) leave room for several finger gaits; every
+# task uses the same three numbers so returns compare across objects and axes.
+PHYSICS_TIMESTEP = 0.002
+CONTROL_TIMESTEP = 0.05
+TIME_LIMIT = 30.0
+
+# Largest set-point change per control step (rad): 1 rad/s at 20 Hz.
+ACTION_SCALE = 0.05
+
+# Names of the policy's observation components (the paper's eq. 1).
+OBSERVATION_COMPONENTS = {
+    'q': 'joint_positions',
+    'q_d': 'joint_setpoints',
+    'c': 'fingertip_contact_positions',
+    't_n': 'fingertip_contact_forces',
+    'n_hat': 'fingertip_contact_normals',
+}
+
+
+class Gait(composer.Task):
+  """Turn an object about a fixed unit axis of the hand, fingertips only."""
+
+  def __init__(self, hand, obj, axis, initializer,
+               observations=tuple(OBSERVATION_COMPONENTS),
+               action_scale=ACTION_SCALE, perturbation_force=0.0,
+               perturbation_rate=10.0, log_observables=False):
+    """Builds the task.
+
+    Args:
+      hand: a `dmgait.hand.Hand`.
+      obj: a `dmgait.objects.Object`.
+      axis: the desired rotation axis k in the hand frame; normalised here.
+      initializer: a `composer.Initializer` that places hand and object.
+      observations: which of q, q_d, c, t_n, n_hat the policy observes.
+      action_scale: set-point change (rad) per control step at action 1.
+      perturbation_force: magnitude (N) of a random force on the object's
+        centre, redrawn `perturbation_rate` times a second; 0 for none.
+      perturbation_rate: how often (Hz) the perturbation force is redrawn.
+      log_observables: also put the reward's inputs and the object's state in
+        every observation, for logging (the policy must not read them).
+    """
+    axis = np.asarray(axis, float)
+    if axis.shape != (3,) or not np.isfinite(axis).all() or not np.linalg.norm(axis):
+      raise ValueError(f'axis must be a non-zero 3-vector, got {axis!r}.')
+    unknown = set(observations) - set(OBSERVATION_COMPONENTS)
+    if unknown or not observations:
+      raise ValueError(
+          f'Unknown or empty observations {sorted(unknown) or observations}; '
+          f'allowed: any non-empty subset of {", ".join(OBSERVATION_COMPONENTS)}.')
+    if perturbation_force < 0 or perturbation_rate <= 0:
+      raise ValueError('perturbation_force must be >= 0 and perturbation_rate > 0, '
+                       f'got {perturbation_force} and {perturbation_rate}.')
+    self._axis = axis / np.linalg.norm(axis)
+    self._hand = hand
+    self._object = obj
+    self._initializer = initializer
+    self._action_scale = float(action_scale)
+    self._perturbation_force = float(perturbation_force)
+    self._perturbation_period = 1.0 / float(perturbation_rate)
+
+    self._monitor = grasp.GraspMonitor(hand, obj)
+    self._arena = arena_module.Arena()
+    self._arena.attach(hand)
+    self._arena.add_free_entity(obj)
+    self.set_timesteps(CONTROL_TIMESTEP, PHYSICS_TIMESTEP)
+
+    for component, name in OBSERVATION_COMPONENTS.items():
+      getattr(hand.observables, name).enabled = component in observations
+    self._task_observables = {
+        'angular_velocity_about_axis': observable.Generic(
+            lambda _: np.float64(self._state.angular_velocity @ self._axis)),
+        'axis_angle': observable.Generic(lambda _: np.float64(self.axis_angle)),
+        'fingertip_contacts': observable.Generic(
+            lambda _: np.int64(self._state.num_contacts)),
+        'fingertips_only': observable.Generic(
+            lambda _: np.bool_(not self._state.other_hand_contact)),
+    }
+    for obs in self._task_observables.values():
+      obs.enabled = log_observables
+    for obs in obj.observables.as_dict().values():
+      obs.enabled = log_observables
+
+  @property
+  def root_entity(self):
+    return self._arena
+
+  @property
+  def task_observables(self):
+    return self._task_observables
+
+  @property
+  def hand(self):
+    return self._hand
+
+  @property
+  def object(self):
+    return self._object
+
+  @property
+  def axis(self):
+    """The unit axis k, in the hand frame."""
+    return self._axis
+
+  @property
+  def initializer(self):
+    return self._initializer
+
+  @property
+  def grasp_state(self):
+    return self._state
+
+  @property
+  def axis_angle(self):
+    """phi: the angle between w and k (0 while the object is still)."""
+    w = self._state.angular_velocity
+    speed = np.linalg.norm(w)
+    if speed < 1e-9:
+      return 0.0
+    return float(np.arccos(np.clip(w @ self._axis / speed, -1.0, 1.0)))
+
+  def action_spec(self, physics):
+    del physics  # Unused.
+    return specs.BoundedArray(
+        shape=(len(self._hand.actuators),), dtype=np.float64,
+        minimum=-1.0, maximum=1.0,
+        name='\t'.join(a.name for a in self._hand.actuators))
+
+  def after_compile(self, physics, random_state):
+    self._monitor.after_compile(physics)
+    # Observables are evaluated once at compile time, before any state is read.
+    self._state = grasp.GraspState.empty(len(self._hand.fingertips))
+    ctrlrange = physics.bind(self._hand.actuators).ctrlrange
+    self._ctrl_low, self._ctrl_high = ctrlrange[:, 0].copy(), ctrlrange[:, 1].copy()
+    self._initializer.after_compile(physics, random_state)
+
+  def initialize_episode(self, physics, random_state):
+    self._initializer(physics, random_state)
+    self._next_perturbation = 0.0
+    self._update_state(physics)
+
+  def before_step(self, physics, action, random_state):
+    action = np.asarray(action, dtype=np.float64)
+    if action.shape != self._ctrl_low.shape:
+      raise ValueError(f'Action has shape {action.shape}; expected '
+                       f'{self._ctrl_low.shape}, one set-point change per joint.')
+    if not np.isfinite(action).all():
+      raise ValueError(f'Action must be finite; got {action}.')
+    setpoints = self._hand.joint_setpoints(physics) + self._action_scale * np.clip(
+        action, -1.0, 1.0)
+    self._hand.set_joint_setpoints(
+        physics, np.clip(setpoints, self._ctrl_low, self._ctrl_high))
+    if self._perturbation_force and physics.time() >= self._next_perturbation:
+      direction = random_state.normal(size=3)
+      direction /= np.linalg.norm(direction)
+      physics.data.xfrc_applied[self._object.body_id, :3] = (
+          self._perturbation_force * direction)
+      self._next_perturbation += self._perturbation_period
+
+  def after_step(self, physics, random_state):
+    self._update_state(physics)
+
+  def _update_state(self, physics):
+    self._state = self._monitor.read(physics)
+
+  def get_reward(self, physics):
+    spin = float(self._state.angular_velocity @ self._axis)
+    held = (self._state.num_contacts >= 3 and self.axis_angle <= PHI_MAX
+            and not self._state.other_hand_contact)
+    return min(R_MAX, spin) if held else min(0.0, spin)
+
+  def should_terminate_episode(self, physics):
+    return self._state.dropped
+
+  def get_discount(self, physics):
+    return 0.0 if self._state.dropped else 1.0

@@ -1,0 +1,23 @@
+<!-- The hand's world: a table under the palm, soft light without shadows (software
+  rendering spends most of its time on shadows), and the two cameras. -->
+<mujoco model="arena">
+  <option timestep="0.002" integrator="implicitfast" gravity="0 0 -9.81" cone="elliptic" impratio="10"/>
+  <visual>
+    <headlight ambient="0.4 0.4 0.4" diffuse="0.6 0.6 0.6" specular="0.1 0.1 0.1"/>
+    <quality shadowsize="0"/>
+    <global offwidth="640" offheight="480"/>
+  </visual>
+  <asset>
+    <texture name="grid" type="2d" builtin="checker" rgb1="0.82 0.82 0.8" rgb2="0.72 0.72 0.7"
+             width="256" height="256" mark="edge" markrgb="0.6 0.6 0.6"/>
+    <material name="table" texture="grid" texrepeat="8 8" texuniform="true"/>
+  </asset>
+  <worldbody>
+    <!-- The table collides with the object only (contype 8 meets its conaffinity 1). -->
+    <geom name="table" type="plane" size="0.5 0.5 0.05" pos="0 0 -0.02" material="table"
+          contype="8" conaffinity="1"/>
+    <light name="key" pos="0.3 -0.3 0.6" dir="-0.5 0.5 -1" castshadow="false"/>
+    <camera name="close" pos="0.24 -0.24 0.24" xyaxes="0.707 0.707 0 -0.38 0.38 0.84" fovy="45"/>
+    <camera name="top" pos="0 0 0.42" xyaxes="1 0 0 0 1 0" fovy="45"/>
+  </worldbody>
+</mujoco>
