@@ -2,10 +2,12 @@
 
 The task's reward and termination and the grasp samplers' acceptance test all
 read the same `GraspState`, so "held", "touching" and "dropped" mean one thing.
+The readings are MuJoCo sensors, evaluated in C with the rest of the state.
 """
 
 import dataclasses
 
+from dm_control import mjcf
 import numpy as np
 
 # Where the object is held, in the hand frame: above the palm's centre, within
@@ -15,7 +17,7 @@ GRASP_CENTRE = (0.0, 0.0, 0.095)
 DROP_DISTANCE = 0.06
 
 
-@dataclasses.dataclass(frozen=True)
+@dataclasses.dataclass
 class GraspState:
   angular_velocity: np.ndarray  # The object's w in the hand frame (rad/s).
   fingertips_touching: np.ndarray  # Bool per fingertip: it touches the object.
@@ -34,53 +36,58 @@ class GraspState:
 
 
 class GraspMonitor:
-  """Classifies the object's contacts: fingertip i, other hand part, or support.
+  """Sensors on the object, in the hand frame, and the `GraspState` they imply.
 
   The object is dropped when it touches the palm or anything outside the hand
   (the table), or its centre is more than `DROP_DISTANCE` from `GRASP_CENTRE`.
   """
 
-  def __init__(self, hand, obj):
-    self._hand = hand
-    self._object = obj
+  def __init__(self, arena, hand, obj):
+    """Adds the sensors to the arena's model (call before compiling).
+
+    Args:
+      arena: the root entity that holds `hand` and `obj`.
+      hand: the `Hand`.
+      obj: the `Object`, attached with a free joint.
+    """
+    root = arena.mjcf_model
+    body = mjcf.get_attachment_frame(obj.mjcf_model)
+    frame = dict(reftype='site', refname=hand.palm_frame)
+    found = dict(geom2=obj.geom, num=1, data='found')
+    # Read in this order: position (3), w (3), then contact counts.
+    self._sensors = [
+        root.sensor.add('framepos', name='object_position', objtype='body',
+                        objname=body, **frame),
+        root.sensor.add('frameangvel', name='object_angular_velocity',
+                        objtype='body', objname=body, **frame),
+    ] + [
+        root.sensor.add('contact', name=f'object_{tip.name}', geom1=tip, **found)
+        for tip in hand.fingertips
+    ] + [
+        root.sensor.add('contact', name='object_hand',
+                        subtree1=hand.mjcf_model.find('body', 'palm'), **found),
+        root.sensor.add('contact', name='object_palm', geom1=hand.palm, **found),
+        root.sensor.add('contact', name='object_any', geom1=obj.geom, num=1,
+                        data='found'),
+    ]
+    self._num_tips = len(hand.fingertips)
 
   def after_compile(self, physics):
-    ngeom = physics.model.ngeom
-    tips = physics.bind(self._hand.fingertips).element_id
-    hand = physics.bind(self._hand.mjcf_model.find_all('geom')).element_id
-    self._num_tips = len(tips)
-    self._tip_of_geom = np.full(ngeom, -1)
-    self._tip_of_geom[tips] = np.arange(len(tips))
-    self._is_other_hand = np.zeros(ngeom, bool)
-    self._is_other_hand[hand] = True
-    self._is_other_hand[tips] = False
-    self._is_support = np.ones(ngeom, bool)
-    self._is_support[hand] = False
-    self._is_support[physics.bind(self._hand.palm).element_id] = True
-    self._object_geom = physics.bind(self._object.geom).element_id
-    frame = physics.bind(self._hand.palm_frame)
-    self._frame_site = frame.element_id
-    self._centre_world = frame.xpos + frame.xmat.reshape(3, 3) @ GRASP_CENTRE
+    bound = physics.bind(self._sensors)
+    start = int(bound.adr[0])
+    if int(bound.dim.sum()) != 6 + self._num_tips + 3 or list(bound.adr) != sorted(bound.adr):
+      raise ValueError('The grasp sensors must be adjacent, in the order added.')
+    self._readings = slice(start, start + int(bound.dim.sum()))
 
   def read(self, physics):
-    """Returns the `GraspState` of the current contacts and velocities."""
-    data = physics.data
-    touching = np.zeros(self._num_tips, bool)
-    other = support = False
-    ncon = data.ncon
-    if ncon:
-      geoms = data.contact.geom[:ncon]
-      on_object = geoms == self._object_geom
-      partner = np.where(on_object[:, 0], geoms[:, 1], geoms[:, 0])
-      partner = partner[on_object.any(axis=1)]
-      tips = self._tip_of_geom[partner]
-      touching[tips[tips >= 0]] = True
-      other = bool(self._is_other_hand[partner].any())
-      support = bool(self._is_support[partner].any())
-    offset = data.xpos[self._object.body_id] - self._centre_world
-    frame_rot = data.site_xmat[self._frame_site].reshape(3, 3)
+    """Returns the `GraspState` of the current sensor readings."""
+    readings = physics.data.ptr.sensordata[self._readings]
+    position = readings[0:3] - GRASP_CENTRE
+    tips = readings[6:6 + self._num_tips] > 0
+    hand, palm, total = readings[6 + self._num_tips:].tolist()
     return GraspState(
-        angular_velocity=self._object.velocity(physics)[:3] @ frame_rot,
-        fingertips_touching=touching,
-        other_hand_contact=other,
-        dropped=support or bool(offset @ offset > DROP_DISTANCE**2))
+        angular_velocity=readings[3:6].copy(),
+        fingertips_touching=tips,
+        other_hand_contact=hand > tips.sum(),
+        dropped=palm > 0 or total > hand
+        or float(position @ position) > DROP_DISTANCE**2)

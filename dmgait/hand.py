@@ -14,6 +14,14 @@ NUM_FINGERS = 5
 JOINTS_PER_FINGER = 3
 
 
+def _as_slice(indices):
+  """A slice where the indices run without gaps (cheaper to index), else an array."""
+  indices = np.asarray(indices)
+  if np.array_equal(indices, np.arange(indices[0], indices[0] + len(indices))):
+    return slice(int(indices[0]), int(indices[0]) + len(indices))
+  return indices
+
+
 def _gaussian(scale):
   return noises.Additive(distributions.Normal(scale=scale)) if scale else None
 
@@ -47,6 +55,8 @@ class Hand(composer.Entity):
         self._mjcf_root.find('geom', f'finger{i}_tip') for i in range(NUM_FINGERS))
     self._finger_bases = tuple(
         self._mjcf_root.find('body', f'finger{i}') for i in range(NUM_FINGERS))
+    self._touch_sensors = tuple(
+        self._mjcf_root.find('sensor', f'finger{i}_touch') for i in range(NUM_FINGERS))
     self._palm = self._mjcf_root.find('geom', 'palm')
     self._palm_frame = self._mjcf_root.find('site', 'palm_frame')
     self._noise = dict(q=joint_position_noise, q_d=joint_setpoint_noise)
@@ -102,12 +112,11 @@ class Hand(composer.Entity):
 
   def after_compile(self, physics, random_state):
     del random_state  # Unused.
-    self._qpos_index = np.array(physics.bind(self._joints).qposadr)
-    self._actuator_index = np.array(physics.bind(self._actuators).element_id)
+    self._qpos_index = _as_slice(physics.bind(self._joints).qposadr)
+    self._actuator_index = _as_slice(physics.bind(self._actuators).element_id)
     self._touch.after_compile(
-        physics,
+        physics, sensors=self._touch_sensors,
         fingertip_geom_ids=physics.bind(self._fingertips).element_id,
-        hand_geom_ids=physics.bind(self._mjcf_root.find_all('geom')).element_id,
         frame_site_id=physics.bind(self._palm_frame).element_id)
 
   def initialize_episode(self, physics, random_state):
@@ -117,13 +126,13 @@ class Hand(composer.Entity):
     self._touch.update(physics, random_state)
 
   def joint_positions(self, physics):
-    return physics.data.qpos[self._qpos_index]
+    return physics.data.ptr.qpos[self._qpos_index].copy()
 
   def joint_setpoints(self, physics):
-    return physics.data.ctrl[self._actuator_index]
+    return physics.data.ptr.ctrl[self._actuator_index].copy()
 
   def set_joint_setpoints(self, physics, setpoints):
-    physics.data.ctrl[self._actuator_index] = setpoints
+    physics.data.ptr.ctrl[self._actuator_index] = setpoints
 
 
 class HandObservables(composer.Observables):
@@ -146,14 +155,14 @@ class HandObservables(composer.Observables):
   @composer.observable
   def fingertip_contact_positions(self):
     """c: per fingertip, where it touches (5x3, m); zeros when it touches nothing."""
-    return observable.Generic(lambda _: self._entity.touch.positions.copy())
+    return observable.Generic(lambda _: self._entity.touch.positions)
 
   @composer.observable
   def fingertip_contact_forces(self):
     """t_n: per fingertip, the total normal force (5, N)."""
-    return observable.Generic(lambda _: self._entity.touch.forces.copy())
+    return observable.Generic(lambda _: self._entity.touch.forces)
 
   @composer.observable
   def fingertip_contact_normals(self):
     """n_hat: per fingertip, the unit contact normal pointing out of it (5x3)."""
-    return observable.Generic(lambda _: self._entity.touch.normals.copy())
+    return observable.Generic(lambda _: self._entity.touch.normals)

@@ -65,13 +65,18 @@ class _SettledGrasps(composer.Initializer):
     return dict(kind=type(self).__name__, version=_ALGORITHM_VERSION, axis=self._axis.round(9).tolist(),
                 settle_time=self._settle_time)
 
-  def after_compile(self, physics, random_state):
+  def after_compile(self, physics, monitor):
     """Marks the grasps for a check against the newly compiled model.
 
     The check waits for the first reset: composer runs the task's hooks before
     the entities', whose model indices the grasps need.
+
+    Args:
+      physics: the compiled simulation.
+      monitor: the task's `grasp.GraspMonitor`, which judges a settled grasp.
     """
-    del physics, random_state  # Used at the next reset.
+    del physics  # Used at the next reset.
+    self._monitor = monitor
     self._compiled = True
 
   def _prepare(self, physics):
@@ -79,8 +84,6 @@ class _SettledGrasps(composer.Initializer):
     key = grasp_bank.model_key(physics.model.ptr, self._params())
     if key == self._bank_key:  # The same model, recompiled: keep the bank.
       return
-    self._monitor = grasp.GraspMonitor(self._hand, self._object)
-    self._monitor.after_compile(physics)
     self._ik = inverse_kinematics.FingertipIK(physics, self._hand)
     self._hand_qpos = np.array(physics.bind(self._hand.joints).qposadr)
     self._object_qpos = self._object.qpos_address
@@ -94,6 +97,8 @@ class _SettledGrasps(composer.Initializer):
     self._tip_radius = float(physics.bind(self._hand.fingertips[0]).size[0])
     self._bank = self._make_bank(physics, key)
     self._bank_key = key
+    # Building settled grasps on this physics: start the episode afresh.
+    mujoco.mj_resetData(physics.model.ptr, physics.data.ptr)
 
   def _make_bank(self, physics, key):
     raise NotImplementedError
@@ -151,6 +156,7 @@ class _SettledGrasps(composer.Initializer):
       physics.data.qpos[self._object_qpos + 3:self._object_qpos + 7] = _mul_quat(
           self._frame_quat, object_quaternion)
     physics.step(round(self._settle_time / physics.timestep()))
+    physics.forward()  # Sensors describe the settled state, not the last step's start.
     return self._monitor.read(physics)
 
   def __call__(self, physics, random_state):

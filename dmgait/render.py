@@ -41,7 +41,10 @@ def main(argv):
   task = _TASK.value or (argv[1] if len(argv) > 1 else None)
   if task is None:
     raise app.UsageError('Name a task, e.g. python -m dmgait.render gait_cube_z.')
-  env = suite.load('hand', task, task_kwargs=dict(random=_SEED.value, init=_INIT.value))
+  try:
+    env = suite.load('hand', task, task_kwargs=dict(random=_SEED.value, init=_INIT.value))
+  except ValueError as e:
+    raise SystemExit(f'error: {e}') from None
   spec = env.action_spec()
   rng = np.random.RandomState(_SEED.value)
   if _ACTIONS.value == 'zero':

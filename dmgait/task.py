@@ -87,18 +87,18 @@ class Gait(composer.Task):
     self._perturbation_force = float(perturbation_force)
     self._perturbation_period = 1.0 / float(perturbation_rate)
 
-    self._monitor = grasp.GraspMonitor(hand, obj)
     self._arena = arena_module.Arena()
     self._arena.attach(hand)
     self._arena.add_free_entity(obj)
+    self._monitor = grasp.GraspMonitor(self._arena, hand, obj)
     self.set_timesteps(CONTROL_TIMESTEP, PHYSICS_TIMESTEP)
 
     for component, name in OBSERVATION_COMPONENTS.items():
       getattr(hand.observables, name).enabled = component in observations
     self._task_observables = {
         'angular_velocity_about_axis': observable.Generic(
-            lambda _: np.float64(self._state.angular_velocity @ self._axis)),
-        'axis_angle': observable.Generic(lambda _: np.float64(self.axis_angle)),
+            lambda _: np.float64(self._spin)),
+        'axis_angle': observable.Generic(lambda _: np.float64(self._axis_angle)),
         'fingertip_contacts': observable.Generic(
             lambda _: np.int64(self._state.num_contacts)),
         'fingertips_only': observable.Generic(
@@ -141,11 +141,7 @@ class Gait(composer.Task):
   @property
   def axis_angle(self):
     """phi: the angle between w and k (0 while the object is still)."""
-    w = self._state.angular_velocity
-    speed = np.linalg.norm(w)
-    if speed < 1e-9:
-      return 0.0
-    return float(np.arccos(np.clip(w @ self._axis / speed, -1.0, 1.0)))
+    return self._axis_angle
 
   def action_spec(self, physics):
     del physics  # Unused.
@@ -157,10 +153,10 @@ class Gait(composer.Task):
   def after_compile(self, physics, random_state):
     self._monitor.after_compile(physics)
     # Observables are evaluated once at compile time, before any state is read.
-    self._state = grasp.GraspState.empty(len(self._hand.fingertips))
+    self._set_state(grasp.GraspState.empty(len(self._hand.fingertips)))
     ctrlrange = physics.bind(self._hand.actuators).ctrlrange
     self._ctrl_low, self._ctrl_high = ctrlrange[:, 0].copy(), ctrlrange[:, 1].copy()
-    self._initializer.after_compile(physics, random_state)
+    self._initializer.after_compile(physics, self._monitor)
 
   def initialize_episode(self, physics, random_state):
     self._initializer(physics, random_state)
@@ -174,10 +170,10 @@ class Gait(composer.Task):
                        f'{self._ctrl_low.shape}, one set-point change per joint.')
     if not np.isfinite(action).all():
       raise ValueError(f'Action must be finite; got {action}.')
-    setpoints = self._hand.joint_setpoints(physics) + self._action_scale * np.clip(
-        action, -1.0, 1.0)
+    setpoints = self._hand.joint_setpoints(physics)
+    setpoints += self._action_scale * action.clip(-1.0, 1.0)
     self._hand.set_joint_setpoints(
-        physics, np.clip(setpoints, self._ctrl_low, self._ctrl_high))
+        physics, setpoints.clip(self._ctrl_low, self._ctrl_high))
     if self._perturbation_force and physics.time() >= self._next_perturbation:
       direction = random_state.normal(size=3)
       direction /= np.linalg.norm(direction)
@@ -189,13 +185,21 @@ class Gait(composer.Task):
     self._update_state(physics)
 
   def _update_state(self, physics):
-    self._state = self._monitor.read(physics)
+    self._set_state(self._monitor.read(physics))
+
+  def _set_state(self, state):
+    """Computes the reward's inputs and the reward once per control step."""
+    self._state = state
+    self._spin = float(state.angular_velocity @ self._axis)
+    speed = float(np.sqrt(state.angular_velocity @ state.angular_velocity))
+    self._axis_angle = (float(np.arccos(min(1.0, max(-1.0, self._spin / speed))))
+                        if speed > 1e-9 else 0.0)
+    held = (state.num_contacts >= 3 and self._axis_angle <= PHI_MAX
+            and not state.other_hand_contact)
+    self._reward = min(R_MAX, self._spin) if held else min(0.0, self._spin)
 
   def get_reward(self, physics):
-    spin = float(self._state.angular_velocity @ self._axis)
-    held = (self._state.num_contacts >= 3 and self.axis_angle <= PHI_MAX
-            and not self._state.other_hand_contact)
-    return min(R_MAX, spin) if held else min(0.0, spin)
+    return self._reward
 
   def should_terminate_episode(self, physics):
     return self._state.dropped

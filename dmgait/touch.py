@@ -1,16 +1,20 @@
-"""Fingertip touch sensing (the paper's eq. 1) computed from MuJoCo's contacts.
+"""Fingertip touch sensing (the paper's eq. 1) from MuJoCo's contact sensors.
 
-Per fingertip, from its contacts with anything outside the hand: the contact
-position (force-weighted mean when there are several), the normal force (sum of
-the normal components of `mj_contactForce`) and the contact normal derived from
-the sensed position and the known fingertip sphere, all in the hand frame. A
-fingertip that touches nothing reads zeros. Sensor noise enters the position and
-force before the normal is derived, so position noise reaches the normal as it
-does on a real tactile fingertip.
+Per fingertip, from every contact it makes (with the object, or another
+fingertip): the contact position (force-weighted mean when there are several),
+the normal force (the sum of the contacts' normal forces, as `mj_contactForce`
+gives them) and the contact normal derived from the sensed position and the
+known fingertip sphere, all in the hand frame. A fingertip that touches nothing
+reads zeros. Sensor noise enters the position and force before the normal is
+derived, so position noise reaches the normal as it does on a real tactile
+fingertip.
 """
 
-import mujoco
 import numpy as np
+
+# Each slot of a `contact` sensor with data="found force pos": found, the
+# contact-frame force (normal first), the world position.
+_SLOT = 7
 
 
 class FingertipTouch:
@@ -32,71 +36,49 @@ class FingertipTouch:
     self.positions = np.zeros((num_fingertips, 3))
     self.forces = np.zeros(num_fingertips)
     self.normals = np.zeros((num_fingertips, 3))
-    self._wrench = np.zeros(6)
 
-  def after_compile(self, physics, fingertip_geom_ids, hand_geom_ids,
-                    frame_site_id):
-    """Caches the model indices the per-step update needs."""
-    ngeom = physics.model.ngeom
-    self._tip_of_geom = np.full(ngeom, -1)
-    self._tip_of_geom[fingertip_geom_ids] = np.arange(self._num_fingertips)
-    self._is_hand_geom = np.zeros(ngeom, bool)
-    self._is_hand_geom[hand_geom_ids] = True
-    self._tip_geom_ids = np.asarray(fingertip_geom_ids)
-    self._frame_site_id = frame_site_id
+  def after_compile(self, physics, sensors, fingertip_geom_ids, frame_site_id):
+    """Caches where the sensors' readings and the frames live.
+
+    Args:
+      physics: the compiled simulation.
+      sensors: one `contact` sensor per fingertip, adjacent in sensordata.
+      fingertip_geom_ids: the fingertip sphere geoms.
+      frame_site_id: the site whose frame is the hand frame.
+    """
+    bound = physics.bind(sensors)
+    start, dim = int(bound.adr[0]), int(bound.dim[0])
+    if list(bound.adr) != list(range(start, start + dim * len(sensors), dim)):
+      raise ValueError('Fingertip contact sensors must be adjacent and alike.')
+    self._readings = slice(start, start + dim * len(sensors))
+    self._shape = (len(sensors), dim // _SLOT, _SLOT)
+    self._tip_centres = np.asarray(fingertip_geom_ids)
+    # The palm is welded to the world, so the hand frame is fixed: cache it.
+    self._frame_pos = physics.data.site_xpos[frame_site_id].copy()
+    self._frame_rot = physics.data.site_xmat[frame_site_id].reshape(3, 3).copy()
 
   def update(self, physics, random_state):
     """Reads the current contacts into `positions`, `forces` and `normals`."""
-    self.positions[:] = 0.0
-    self.forces[:] = 0.0
-    self.normals[:] = 0.0
-    data = physics.data
-    ncon = data.ncon
-    if not ncon:
-      return
-    geoms = data.contact.geom[:ncon]
-    tips = self._tip_of_geom[geoms]
-    external = ~self._is_hand_geom[geoms]
-    # A contact counts for fingertip i when one side is that fingertip and the
-    # other side is not part of the hand.
-    tip = np.where(external[:, 1], tips[:, 0], -1)
-    tip = np.where(external[:, 0], tips[:, 1], tip)
-    sensed = np.flatnonzero(tip >= 0)
-    if not sensed.size:
-      return
-    model_ptr, data_ptr = physics.model.ptr, data.ptr
-    touching = np.zeros(self._num_fingertips, bool)
-    weighted = np.zeros((self._num_fingertips, 3))
-    counts = np.zeros(self._num_fingertips)
-    contact_pos = data.contact.pos
-    for j in sensed:
-      mujoco.mj_contactForce(model_ptr, data_ptr, j, self._wrench)
-      i = tip[j]
-      touching[i] = True
-      self.forces[i] += self._wrench[0]
-      weighted[i] += self._wrench[0] * contact_pos[j]
-      self.positions[i] += contact_pos[j]
-      counts[i] += 1
-    idx = np.flatnonzero(touching)
-    pushing = self.forces[idx] > 0
-    world = np.where(
-        pushing[:, None],
-        weighted[idx] / np.where(pushing, self.forces[idx], 1.0)[:, None],
-        self.positions[idx] / counts[idx, None])
-    frame_pos = data.site_xpos[self._frame_site_id]
-    frame_rot = data.site_xmat[self._frame_site_id].reshape(3, 3)
-    positions = (world - frame_pos) @ frame_rot
-    forces = self.forces[idx]
+    data = physics.data.ptr
+    readings = data.sensordata[self._readings].reshape(self._shape)
+    found = readings[..., 0] > 0
+    normal_force = readings[..., 1] * found
+    forces = normal_force.sum(axis=1)
+    touching = found[:, :1]  # Slots fill in order: the first says if any.
+    # Force-weighted mean position; the tiny weight makes it a plain mean while
+    # the forces are still zero.
+    weight = normal_force + 1e-12 * found
+    world = np.einsum('ij,ijk->ik', weight, readings[..., 4:7])
+    world /= np.maximum(weight.sum(axis=1, keepdims=True), 1e-300)
+    positions = (world - self._frame_pos) @ self._frame_rot
     if self._position_noise:
-      positions = positions + random_state.normal(
-          0.0, self._position_noise, positions.shape)
+      positions += random_state.normal(0.0, self._position_noise, positions.shape)
     if self._force_noise:
       forces = np.maximum(0.0, forces * (1.0 + random_state.normal(
           0.0, self._force_noise, forces.shape)))
-    centres = (data.geom_xpos[self._tip_geom_ids[idx]] - frame_pos) @ frame_rot
-    offsets = positions - centres
-    lengths = np.linalg.norm(offsets, axis=1, keepdims=True)
-    self.positions[:] = 0.0
-    self.positions[idx] = positions
-    self.forces[idx] = forces
-    self.normals[idx] = offsets / np.maximum(lengths, 1e-9)
+    offsets = positions - (
+        data.geom_xpos[self._tip_centres] - self._frame_pos) @ self._frame_rot
+    lengths = np.sqrt(np.einsum('ij,ij->i', offsets, offsets))[:, None]
+    self.positions = positions * touching
+    self.forces = forces * touching[:, 0]
+    self.normals = offsets * (touching / np.maximum(lengths, 1e-12))

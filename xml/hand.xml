@@ -151,4 +151,14 @@
     <position name="finger4_flex_proximal" joint="finger4_flex_proximal" class="proximal"/>
     <position name="finger4_flex_distal" joint="finger4_flex_distal" class="distal"/>
   </actuator>
+
+  <!-- Touch: every contact of each fingertip, up to three at a time, as MuJoCo
+    reports them: normal force first in the contact frame, then the position. -->
+  <sensor>
+    <contact name="finger0_touch" geom1="finger0_tip" num="3" data="found force pos" reduce="none"/>
+    <contact name="finger1_touch" geom1="finger1_tip" num="3" data="found force pos" reduce="none"/>
+    <contact name="finger2_touch" geom1="finger2_tip" num="3" data="found force pos" reduce="none"/>
+    <contact name="finger3_touch" geom1="finger3_tip" num="3" data="found force pos" reduce="none"/>
+    <contact name="finger4_touch" geom1="finger4_tip" num="3" data="found force pos" reduce="none"/>
+  </sensor>
 </mujoco>

@@ -79,7 +79,8 @@ def gait(shape, axis, init='sgs', observations=tuple(task_module.OBSERVATION_COM
       action_scale=action_scale, perturbation_force=perturbation_force,
       perturbation_rate=perturbation_rate, log_observables=log_observables)
   kwargs = dict(time_limit=task_module.TIME_LIMIT, random_state=random,
-                strip_singleton_obs_buffer_dim=True)
+                strip_singleton_obs_buffer_dim=True,
+                recompile_mjcf_every_episode=False)
   kwargs.update(environment_kwargs or {})
   return environment.Environment(task, **kwargs)
 

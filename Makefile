@@ -1,0 +1,27 @@
+# Set-up is a dependency of every target: a fresh machine needs only `make <target>`.
+VENV := .venv
+PYTHON := $(VENV)/bin/python
+export MUJOCO_GL ?= osmesa
+
+.PHONY: render test benchmark grasp-report
+
+$(VENV)/.installed: setup.cfg constraints.txt
+	dpkg -s libosmesa6 >/dev/null 2>&1 || \
+	  (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq libosmesa6)
+	test -x $(PYTHON) || python3 -m venv $(VENV)
+	$(PYTHON) -m pip install -q --upgrade pip
+	$(PYTHON) -m pip install -q -c constraints.txt -e '.[agents,dev]'
+	touch $@
+
+render: $(VENV)/.installed
+	mkdir -p runs/videos
+	$(PYTHON) -m dmgait.render gait_cube_z --out runs/videos/gait_cube_z.mp4
+
+test: $(VENV)/.installed
+	$(PYTHON) -m pytest -q tests
+
+benchmark: $(VENV)/.installed
+	$(PYTHON) -m dmgait.benchmark
+
+grasp-report: $(VENV)/.installed
+	$(PYTHON) -m dmgait.grasp_report

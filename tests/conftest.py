@@ -1,0 +1,43 @@
+"""Shared fixtures: a private grasp-bank cache and small banks, so tests build fast."""
+
+import os
+
+os.environ.setdefault('MUJOCO_GL', 'osmesa')
+
+import pytest  # pylint: disable=g-import-not-at-top
+
+from dmgait import suite  # pylint: disable=g-import-not-at-top
+
+# Small banks keep the suite fast; the full-size banks are exercised by the
+# benchmark and grasp_report commands.
+BANK_SIZE = 12
+
+
+@pytest.fixture(autouse=True, scope='session')
+def grasp_cache(tmp_path_factory):
+  path = tmp_path_factory.mktemp('grasp_cache')
+  old = os.environ.get('DMGAIT_CACHE')
+  os.environ['DMGAIT_CACHE'] = str(path)
+  yield path
+  if old is None:
+    del os.environ['DMGAIT_CACHE']
+  else:
+    os.environ['DMGAIT_CACHE'] = old
+
+
+@pytest.fixture
+def make_env():
+  """Loads hand tasks with small banks and closes them afterwards."""
+  envs = []
+
+  def make(task_name='gait_sphere_z', **task_kwargs):
+    task_kwargs.setdefault('random', 0)
+    if task_kwargs.get('init', 'sgs') == 'sgs':
+      task_kwargs.setdefault('bank_size', BANK_SIZE)
+    env = suite.load('hand', task_name, task_kwargs=task_kwargs)
+    envs.append(env)
+    return env
+
+  yield make
+  for env in envs:
+    env.close()

@@ -1,0 +1,121 @@
+"""Stable Grasp Sampling and its bank on disk; the fixed baseline."""
+
+import os
+
+import numpy as np
+import pytest
+
+from dmgait import grasp_bank
+from dmgait import suite
+
+
+def _bank_file(directory):
+  (path,) = [p for p in os.listdir(directory) if p.endswith('.npz')]
+  return os.path.join(directory, path)
+
+
+def test_banked_grasps_touch_with_at_least_two_fingertips(make_env, tmp_path):
+  env = make_env('gait_cube_z', bank_size=30, cache_dir=str(tmp_path))
+  env.reset()
+  sampler = env.task.initializer
+  counts = []
+  for i in range(30):  # Restore each grasp and let the task's own sensors judge.
+    for field in ('qpos', 'qvel', 'ctrl'):
+      getattr(env.physics.data, field)[:] = sampler.bank[field][i]
+    env.physics.forward()
+    env.task.after_step(env.physics, env.random_state)
+    state = env.task.grasp_state
+    assert state.num_contacts >= 2 and not state.dropped
+    counts.append(state.num_contacts)
+  assert len(set(counts)) >= 3, f'contact counts are not diverse: {counts}'
+  np.testing.assert_array_equal(
+      sampler.contact_histogram, np.bincount(counts, minlength=6))
+  assert 0.1 < sampler.acceptance_rate < 1.0
+
+
+def test_reset_draws_from_the_bank_without_recompiling(make_env):
+  env = make_env('gait_sphere_z')
+  env.reset()
+  model = env.physics.model.ptr
+  bank = env.task.initializer.bank
+  for _ in range(5):
+    env.reset()
+    assert env.physics.model.ptr is model
+    assert env.physics.data.time == 0.0
+    matches = np.all(np.isclose(bank['qpos'], env.physics.data.qpos), axis=1)
+    assert matches.any(), 'the reset state is not a banked grasp'
+
+
+def test_bank_is_reused_then_rebuilt_when_the_model_changes(tmp_path):
+  kwargs = dict(random=0, bank_size=6, cache_dir=str(tmp_path))
+  env = suite.load('hand', 'gait_sphere_z', task_kwargs=kwargs)
+  env.reset()
+  path = _bank_file(tmp_path)
+  key = str(np.load(path)['key'])
+  stamp = os.stat(path).st_mtime_ns
+  again = suite.load('hand', 'gait_sphere_z', task_kwargs=kwargs)
+  again.reset()
+  assert os.stat(path).st_mtime_ns == stamp, 'an up-to-date bank was rebuilt'
+  changed = suite.load('hand', 'gait_sphere_z', task_kwargs=kwargs)
+  changed.task.object.geom.friction = (0.8, 0.005, 0.0001)
+  changed.reset()  # Recompiles the changed MJCF on the first reset.
+  assert str(np.load(path)['key']) != key
+  np.testing.assert_array_equal(
+      changed.task.initializer.bank['qpos'].shape, (6, changed.physics.model.nq))
+  for e in (env, again, changed):
+    e.close()
+
+
+def test_bank_is_rebuilt_when_sampler_parameters_change(tmp_path):
+  env = suite.load('hand', 'gait_sphere_z',
+                   task_kwargs=dict(random=0, bank_size=4, cache_dir=str(tmp_path)))
+  env.reset()
+  bigger = suite.load('hand', 'gait_sphere_z',
+                      task_kwargs=dict(random=0, bank_size=7, cache_dir=str(tmp_path)))
+  bigger.reset()
+  assert len(np.load(_bank_file(tmp_path))['qpos']) == 7
+  env.close()
+  bigger.close()
+
+
+@pytest.mark.parametrize('damage', ['garbage', 'truncated'])
+def test_corrupt_bank_is_rebuilt_with_a_warning(tmp_path, damage):
+  kwargs = dict(random=0, bank_size=5, cache_dir=str(tmp_path))
+  env = suite.load('hand', 'gait_sphere_z', task_kwargs=kwargs)
+  env.reset()
+  path = _bank_file(tmp_path)
+  content = open(path, 'rb').read()
+  with open(path, 'wb') as f:
+    f.write(b'not a bank' if damage == 'garbage' else content[:len(content) // 2])
+  again = suite.load('hand', 'gait_sphere_z', task_kwargs=kwargs)
+  with pytest.warns(UserWarning, match='unreadable'):
+    again.reset()
+  assert len(again.task.initializer.bank['qpos']) == 5
+  assert len(np.load(path)['qpos']) == 5
+  env.close()
+  again.close()
+
+
+def test_bank_writes_are_atomic(tmp_path, monkeypatch):
+  path = tmp_path / 'bank.npz'
+  build = lambda: dict(qpos=np.zeros((2, 3)), qvel=np.zeros((2, 3)),
+                       ctrl=np.zeros((2, 1)), contacts=np.array([2, 3]), attempts=4)
+  grasp_bank.load_or_build(path, 'key', build)
+
+  def interrupted(*args, **kwargs):
+    raise KeyboardInterrupt
+  monkeypatch.setattr(np, 'savez', interrupted)
+  with pytest.raises(KeyboardInterrupt):
+    grasp_bank.load_or_build(path, 'other key', build)
+  assert str(np.load(path)['key']) == 'key', 'the old bank was damaged'
+  assert os.listdir(tmp_path) == ['bank.npz'], 'a temporary file was left behind'
+
+
+def test_fixed_grasp_has_all_five_fingertips(make_env):
+  env = make_env('gait_cube_z', init='fixed')
+  first = env.reset()
+  assert env.task.grasp_state.num_contacts == 5
+  assert not env.task.grasp_state.other_hand_contact
+  second = env.reset()
+  np.testing.assert_array_equal(first.observation['hand/joint_positions'],
+                                second.observation['hand/joint_positions'])
