@@ -3,7 +3,7 @@ VENV := .venv
 PYTHON := $(VENV)/bin/python
 export MUJOCO_GL ?= osmesa
 
-.PHONY: render test benchmark grasp-report
+.PHONY: train render test benchmark grasp-report
 
 $(VENV)/.installed: setup.cfg constraints.txt
 	dpkg -s libosmesa6 >/dev/null 2>&1 || \
@@ -12,6 +12,11 @@ $(VENV)/.installed: setup.cfg constraints.txt
 	$(PYTHON) -m pip install -q --upgrade pip
 	$(PYTHON) -m pip install -q -c constraints.txt -e '.[agents,dev]'
 	touch $@
+
+# PPO on the default task (gait_sphere_z, 5 M steps); run again to resume it.
+train: $(VENV)/.installed
+	$(PYTHON) agents/run_ppo.py --run_dir runs/mine/gait_sphere_z \
+	  $$(test -f runs/mine/gait_sphere_z/config.json && echo --resume)
 
 render: $(VENV)/.installed
 	mkdir -p runs/videos

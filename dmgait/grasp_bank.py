@@ -8,14 +8,16 @@ bank and an interrupted build leaves the old file intact.
 """
 
 import hashlib
+import io
 import json
 import os
 import pathlib
-import tempfile
 import warnings
 
 import mujoco
 import numpy as np
+
+from dmgait import atomic
 
 _ARRAYS = ('qpos', 'qvel', 'ctrl', 'contacts')
 
@@ -49,15 +51,9 @@ def _read(path, key):
 
 
 def _write(path, key, bank):
-  path.parent.mkdir(parents=True, exist_ok=True)
-  fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=path.name, suffix='.tmp')
-  try:
-    with os.fdopen(fd, 'wb') as f:
-      np.savez(f, key=np.array(key), **bank)
-    os.replace(tmp, path)
-  except BaseException:
-    os.unlink(tmp)
-    raise
+  buffer = io.BytesIO()
+  np.savez(buffer, key=np.array(key), **bank)
+  atomic.write_bytes(path, buffer.getvalue())
 
 
 def load_or_build(path, key, build):

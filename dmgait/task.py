@@ -52,7 +52,7 @@ class Gait(composer.Task):
   def __init__(self, hand, obj, axis, initializer,
                observations=tuple(OBSERVATION_COMPONENTS),
                action_scale=ACTION_SCALE, perturbation_force=0.0,
-               perturbation_rate=10.0, log_observables=False):
+               perturbation_rate=10.0, drop_penalty=0.0, log_observables=False):
     """Builds the task.
 
     Args:
@@ -65,6 +65,9 @@ class Gait(composer.Task):
       perturbation_force: magnitude (N) of a random force on the object's
         centre, redrawn `perturbation_rate` times a second; 0 for none.
       perturbation_rate: how often (Hz) the perturbation force is redrawn.
+      drop_penalty: subtracted from the reward of the step that drops the
+        object. 0 is the paper's eq. 2; a positive penalty removes eq. 2's
+        incentive to end an episode early (see the README).
       log_observables: also put the reward's inputs and the object's state in
         every observation, for logging (the policy must not read them).
     """
@@ -76,6 +79,8 @@ class Gait(composer.Task):
       raise ValueError(
           f'Unknown or empty observations {sorted(unknown) or observations}; '
           f'allowed: any non-empty subset of {", ".join(OBSERVATION_COMPONENTS)}.')
+    if drop_penalty < 0:
+      raise ValueError(f'drop_penalty must be >= 0, got {drop_penalty}.')
     if perturbation_force < 0 or perturbation_rate <= 0:
       raise ValueError('perturbation_force must be >= 0 and perturbation_rate > 0, '
                        f'got {perturbation_force} and {perturbation_rate}.')
@@ -84,6 +89,7 @@ class Gait(composer.Task):
     self._object = obj
     self._initializer = initializer
     self._action_scale = float(action_scale)
+    self._drop_penalty = float(drop_penalty)
     self._perturbation_force = float(perturbation_force)
     self._perturbation_period = 1.0 / float(perturbation_rate)
 
@@ -197,6 +203,8 @@ class Gait(composer.Task):
     held = (state.num_contacts >= 3 and self._axis_angle <= PHI_MAX
             and not state.other_hand_contact)
     self._reward = min(R_MAX, self._spin) if held else min(0.0, self._spin)
+    if state.dropped:
+      self._reward -= self._drop_penalty
 
   def get_reward(self, physics):
     return self._reward

@@ -130,3 +130,15 @@ def test_a_drop_ends_the_episode(make_env):
     steps += 1
   assert steps < 40, 'a released object should fall within 2 s'
   assert timestep.discount == 0.0
+
+
+def test_any_unit_axis(grasp_cache):
+  del grasp_cache  # Banks go to the test cache.
+  from dmgait.suite import hand  # pylint: disable=g-import-not-at-top
+  env = hand.gait('sphere', (1.0, 1.0, 0.0), init='fixed', random=0)
+  env.reset()
+  np.testing.assert_allclose(env.task.axis, np.array([1.0, 1.0, 0.0]) / np.sqrt(2))
+  assert _spin(env, np.array([0.2, 0.2, 0.0])) == pytest.approx(0.2 * np.sqrt(2))
+  with pytest.raises(ValueError, match='non-zero 3-vector'):
+    hand.gait('sphere', (0.0, 0.0, 0.0))
+  env.close()

@@ -19,14 +19,15 @@ INITIALIZERS = ('sgs', 'fixed')
 NOISE_KEYS = ('q', 'q_d', 'c', 't_n')
 _SGS_OPTIONS = ('bank_size', 'cache_dir', 'settle_time')
 TASK_OPTIONS = ('init', 'observations', 'noise', 'perturbation_force',
-                'perturbation_rate', 'action_scale', 'log_observables',
-                'random') + _SGS_OPTIONS
+                'perturbation_rate', 'drop_penalty', 'action_scale',
+                'log_observables', 'random') + _SGS_OPTIONS
 
 
 def gait(shape, axis, init='sgs', observations=tuple(task_module.OBSERVATION_COMPONENTS),
          noise=None, perturbation_force=0.0, perturbation_rate=10.0,
-         action_scale=task_module.ACTION_SCALE, log_observables=False, random=None,
-         environment_kwargs=None, **sgs_options):
+         drop_penalty=0.0, action_scale=task_module.ACTION_SCALE,
+         log_observables=False, random=None, environment_kwargs=None,
+         **sgs_options):
   """Builds the environment that turns `shape` about `axis` (any unit 3-vector).
 
   Args:
@@ -39,6 +40,8 @@ def gait(shape, axis, init='sgs', observations=tuple(task_module.OBSERVATION_COM
       t_n (relative) as keys and Gaussian standard deviations as values.
     perturbation_force: random force on the object (N); 0 for none.
     perturbation_rate: how often the force is redrawn (Hz).
+    drop_penalty: subtracted from the reward of the step that drops the object;
+      0 (the default) is the paper's eq. 2.
     action_scale: set-point change (rad) per control step at action 1.
     log_observables: add the reward's inputs and the object's state to the
       observation, for logging.
@@ -77,7 +80,8 @@ def gait(shape, axis, init='sgs', observations=tuple(task_module.OBSERVATION_COM
   task = task_module.Gait(
       hand, obj, axis, initializer, observations=tuple(observations),
       action_scale=action_scale, perturbation_force=perturbation_force,
-      perturbation_rate=perturbation_rate, log_observables=log_observables)
+      perturbation_rate=perturbation_rate, drop_penalty=drop_penalty,
+      log_observables=log_observables)
   kwargs = dict(time_limit=task_module.TIME_LIMIT, random_state=random,
                 strip_singleton_obs_buffer_dim=True,
                 recompile_mjcf_every_episode=False)

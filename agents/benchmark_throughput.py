@@ -1,0 +1,84 @@
+"""Measures PPO throughput: 2 Ray workers against 1, and the learner's share of time.
+
+    python agents/benchmark_throughput.py --iterations 5
+
+Each setting runs the real training loop (Ray workers, Acme loops, the learner)
+for a few iterations after one warm-up iteration (JIT compilation, grasp banks)
+and reports environment steps per second of wall time. The learner's share is
+the time in the learner's update over the whole iteration.
+"""
+
+import os
+import pathlib
+import sys
+import time
+
+os.environ.setdefault('MUJOCO_GL', 'osmesa')
+os.environ.setdefault('XLA_FLAGS', '--xla_cpu_multi_thread_eigen=false '
+                      'intra_op_parallelism_threads=1')
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent.parent))
+
+from absl import app  # pylint: disable=g-import-not-at-top
+from absl import flags
+import numpy as np
+import ray
+
+from agents.ppo import collection
+from agents.ppo import config as config_module
+from agents.ppo import learning
+from agents.ppo import networks as networks_module
+from dmgait import suite
+
+_TASK = flags.DEFINE_string('task', 'gait_sphere_z', 'Task to collect on.')
+_ITERATIONS = flags.DEFINE_integer('iterations', 5, 'Timed iterations per setting.')
+_UNROLL_LENGTH = flags.DEFINE_integer('unroll_length', 2048, 'Steps per worker per iteration.')
+
+
+def measure(num_workers, config, task_kwargs):
+  """Returns (env steps per second, learner share) of `num_workers` workers."""
+  probe = suite.load('hand', _TASK.value, task_kwargs=dict(task_kwargs, init='fixed'))
+  keys = collection.observation_keys(probe)
+  size = sum(int(np.prod(probe.observation_spec()[k].shape)) for k in keys)
+  actions = probe.action_spec().shape[0]
+  probe.close()
+  workers = [collection.RemoteWorker.remote(_TASK.value, task_kwargs, config, 0, i)
+             for i in range(num_workers)]
+  nets = networks_module.make_networks(actions, config.hidden_sizes, config.initial_log_std)
+  learner = learning.PPOLearner(nets, config, size, seed=0, iterator=None)
+  steps = seconds = learn = 0.0
+  for iteration in range(_ITERATIONS.value + 1):
+    start = time.time()
+    variables = ray.put(dict(zip(
+        ('params', 'observation_statistics', 'return_statistics'),
+        learner.get_variables(['params', 'observation_statistics', 'return_statistics']))))
+    results = ray.get([w.collect.remote(variables, iteration) for w in workers])
+    segments = {k: np.stack([r['segment'][k] for r in results]) for k in results[0]['segment']}
+    learn_start = time.time()
+    learner.learn(segments)
+    if iteration:  # The first iteration compiles and loads: not timed.
+      learn += time.time() - learn_start
+      seconds += time.time() - start
+      steps += num_workers * config.unroll_length
+  for worker in workers:
+    ray.kill(worker)
+  return steps / seconds, learn / seconds
+
+
+def main(argv):
+  del argv  # Unused.
+  ray.init(num_cpus=os.cpu_count(), include_dashboard=False, log_to_driver=False,
+           logging_level='ERROR')
+  config = config_module.PPOConfig(unroll_length=_UNROLL_LENGTH.value)
+  task_kwargs = dict(drop_penalty=50.0)
+  one, one_share = measure(1, config, task_kwargs)
+  two, two_share = measure(2, config, task_kwargs)
+  print(f'{_TASK.value}, {os.cpu_count()} CPUs, {_ITERATIONS.value} iterations of '
+        f'{config.unroll_length} steps per worker:')
+  print(f'  1 worker : {one:7.0f} env steps/s, learner {one_share:.1%} of wall time')
+  print(f'  2 workers: {two:7.0f} env steps/s, learner {two_share:.1%} of wall time')
+  print(f'  2 workers / 1 worker = {two / one:.2f}')
+  ray.shutdown()
+
+
+if __name__ == '__main__':
+  app.run(main)

@@ -1,0 +1,131 @@
+"""Evaluates a trained policy (its mean action) with physical metrics.
+
+    python agents/evaluate.py --run runs/gait_sphere_z --episodes 20 --json
+
+Episodes last 30 s of simulated time unless the object is dropped. Prints the
+return, radians turned about the axis per episode (median, mean), the mean
+w.k while at least three fingertips hold the object, the drop rate, the mean
+time to a drop and the share of steps with 0..5 fingertips on the object.
+"""
+
+import json
+import os
+import pathlib
+import sys
+
+os.environ.setdefault('MUJOCO_GL', 'osmesa')
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent.parent))
+
+from absl import app  # pylint: disable=g-import-not-at-top
+from absl import flags
+import numpy as np
+
+from agents.ppo import checkpoints
+from agents.ppo import loading
+
+_RUN = flags.DEFINE_string('run', None, 'Run directory written by run_ppo.py.')
+_CHECKPOINT = flags.DEFINE_string('checkpoint', None, 'A checkpoint file; default the run\'s latest.')
+_TASK = flags.DEFINE_string('task', None, 'Evaluate on another task (object or axis); default the run\'s.')
+_EPISODES = flags.DEFINE_integer('episodes', 20, 'Episodes to run.')
+_SEED = flags.DEFINE_integer('seed', 1000, 'Seed of the evaluation episodes.')
+_INIT = flags.DEFINE_enum('init', None, ['sgs', 'fixed'], 'Initial states; default the run\'s.')
+_NOISE = flags.DEFINE_list('noise', [], 'Observation noise, e.g. q=0.05,c=0.005,t_n=0.25.')
+_PERTURBATION_FORCE = flags.DEFINE_float('perturbation_force', 0.0, 'Random force on the object (N).')
+_PERTURBATION_RATE = flags.DEFINE_float('perturbation_rate', 10.0, 'How often the force is redrawn (Hz).')
+_JSON = flags.DEFINE_bool('json', False, 'Print one JSON object instead of a table.')
+_VIDEO = flags.DEFINE_string('video', None, 'Write the first episode as an mp4 here.')
+_VIDEO_SECONDS = flags.DEFINE_float('video_seconds', 15.0, 'Longest video, in simulated seconds.')
+
+
+def fail(message):
+  print(f'error: {message}', file=sys.stderr)
+  sys.exit(2)
+
+
+def parse_noise(items):
+  noise = {}
+  for item in items:
+    key, sep, value = item.partition('=')
+    try:
+      noise[key] = float(value)
+    except ValueError:
+      fail(f'--noise takes key=value pairs such as q=0.05, got {item!r}')
+    if not sep:
+      fail(f'--noise takes key=value pairs such as q=0.05, got {item!r}')
+  return noise
+
+
+def main(argv):
+  del argv  # Unused.
+  if not _RUN.value:
+    fail('--run is required: a run directory written by agents/run_ppo.py')
+  try:
+    settings, config, saved = loading.load_run(_RUN.value, _CHECKPOINT.value)
+  except checkpoints.CheckpointError as e:
+    fail(e)
+  from dmgait import metrics  # pylint: disable=g-import-not-at-top
+  from dmgait import suite  # pylint: disable=g-import-not-at-top
+  from agents.ppo import collection  # pylint: disable=g-import-not-at-top
+  task = _TASK.value or settings['task']
+  task_kwargs = dict(
+      init=_INIT.value or settings['init'], observations=tuple(settings['observations']),
+      drop_penalty=settings.get('drop_penalty', 0.0), noise=parse_noise(_NOISE.value),
+      perturbation_force=_PERTURBATION_FORCE.value,
+      perturbation_rate=_PERTURBATION_RATE.value, random=_SEED.value)
+  try:
+    env = metrics.PhysicalMetrics(suite.load('hand', task, task_kwargs=task_kwargs))
+  except ValueError as e:
+    fail(e)
+  keys = collection.observation_keys(env)
+  actor = loading.greedy_actor(config, saved, keys, env.action_spec().shape[0])
+
+  episodes, frames = [], []
+  for episode in range(_EPISODES.value):
+    timestep = env.reset()
+    total = 0.0
+    while not timestep.last():
+      if _VIDEO.value and episode == 0 and len(frames) * env.control_timestep() < _VIDEO_SECONDS.value:
+        frames.append(env.physics.render(240, 320, camera_id='close'))
+      timestep = env.step(actor.select_action(timestep.observation))
+      total += timestep.reward
+    episodes.append(dict(env.summary(), episode_return=total))
+  if _VIDEO.value:
+    import imageio  # pylint: disable=g-import-not-at-top
+    imageio.mimwrite(_VIDEO.value, frames, fps=round(1 / env.control_timestep()))
+  env.close()
+
+  rotations = np.array([e['rotation_rad'] for e in episodes])
+  drops = [e['time_to_drop_s'] for e in episodes if e['dropped']]
+  contacts = np.sum([e['contacts'] for e in episodes], axis=0)
+  held = [e['angvel_held'] for e in episodes]
+  result = dict(
+      task=task, run=str(_RUN.value), checkpoint_iteration=int(saved['iteration']),
+      env_steps_trained=int(saved['env_steps']), episodes=len(episodes),
+      return_mean=float(np.mean([e['episode_return'] for e in episodes])),
+      rotation_rad_median=float(np.median(rotations)),
+      rotation_rad_mean=float(np.mean(rotations)),
+      angvel_mean=float(np.mean(held)),
+      drop_rate=len(drops) / len(episodes),
+      time_to_drop_s_mean=float(np.mean(drops)) if drops else None,
+      contacts_histogram=(contacts / max(contacts.sum(), 1)).round(4).tolist(),
+      noise=task_kwargs['noise'], perturbation_force=_PERTURBATION_FORCE.value)
+  if _JSON.value:
+    print(json.dumps(result))
+    return
+  print(f'{task}: {len(episodes)} episodes of up to 30 s, policy of iteration '
+        f'{result["checkpoint_iteration"]} ({result["env_steps_trained"]:,} steps)')
+  print(f'  return (mean)               {result["return_mean"]:9.2f}')
+  print(f'  radians turned (median)     {result["rotation_rad_median"]:9.2f}   '
+        f'({result["rotation_rad_median"] / (2 * np.pi):.2f} turns)')
+  print(f'  radians turned (mean)       {result["rotation_rad_mean"]:9.2f}')
+  print(f'  w.k while held (mean rad/s) {result["angvel_mean"]:9.3f}')
+  print(f'  drop rate                   {result["drop_rate"]:9.1%}')
+  ttd = result['time_to_drop_s_mean']
+  print(f'  time to drop (mean s)       {ttd:9.1f}' if ttd is not None else
+        '  time to drop                    none')
+  print('  steps with n_c = 0..5       ' +
+        ' '.join(f'{v:.0%}' for v in result['contacts_histogram']))
+
+
+if __name__ == '__main__':
+  app.run(main)

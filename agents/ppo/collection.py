@@ -1,0 +1,105 @@
+"""Parallel experience collection: one Acme EnvironmentLoop per Ray worker.
+
+Each iteration every worker takes the learner's latest variables, reseeds its
+environment and its action noise from (seed, worker, iteration), resets, and
+runs episodes until it holds `unroll_length` steps; the episode under way when
+the budget runs out is cut (and bootstrapped by the actor). So an iteration's
+data depends only on the variables and the seeds: a run resumed from a
+checkpoint collects exactly what the uninterrupted run would have.
+"""
+
+import os
+import time
+
+from acme import environment_loop
+from acme.utils import counting
+from acme.utils import loggers
+import dm_env
+import numpy as np
+import ray
+
+from agents.ppo import acting
+from dmgait import metrics
+from dmgait import suite
+from dmgait import wrappers
+
+
+def iteration_seed(seed, worker, iteration):
+  return int(np.random.SeedSequence([seed, worker, iteration]).generate_state(1)[0])
+
+
+class StepBudget(wrappers.EnvironmentWrapper):
+  """Ends the episode under way, as a cut (discount kept), when the budget is spent."""
+
+  def __init__(self, environment):
+    super().__init__(environment)
+    self.remaining = 0
+    self.cut = False  # Whether the budget, not the task, ended the episode.
+
+  def reset(self):
+    self.cut = False
+    return self._environment.reset()
+
+  def step(self, action):
+    timestep = self._environment.step(action)
+    self.remaining -= 1
+    if self.remaining <= 0 and not timestep.last():
+      self.cut = True
+      timestep = timestep._replace(step_type=dm_env.StepType.LAST)
+    return timestep
+
+
+class _Variables:
+  """The variables a worker was sent, served to its actor (a VariableSource)."""
+
+  def __init__(self):
+    self.values = {}
+
+  def get_variables(self, names):
+    return [self.values[name] for name in names]
+
+
+def observation_keys(environment):
+  """The policy's inputs: the hand's enabled observables, in a fixed order."""
+  return tuple(sorted(k for k in environment.observation_spec() if k.startswith('hand/')))
+
+
+class Worker:
+  """An environment, a PPO actor and the Acme loop between them."""
+
+  def __init__(self, task, task_kwargs, config, seed, index):
+    os.environ.setdefault('MUJOCO_GL', 'osmesa')
+    self._seed, self._index = seed, index
+    self._env = metrics.PhysicalMetrics(
+        suite.load('hand', task, task_kwargs=dict(task_kwargs, random=seed)))
+    self._budget = StepBudget(self._env)
+    keys = observation_keys(self._env)
+    action_size = self._env.action_spec().shape[0]
+    self._variables = _Variables()
+    self._actor = acting.PPOActor(config, keys, action_size, self._variables, seed)
+    self._loop = environment_loop.EnvironmentLoop(
+        self._budget, self._actor, counter=counting.Counter(),
+        logger=loggers.NoOpLogger(), should_update=False)
+    self._config = config
+
+  def collect(self, variables, iteration):
+    """Returns one segment of `unroll_length` steps and its finished episodes."""
+    start = time.time()
+    self._variables.values = variables
+    self._actor.update()
+    seed = iteration_seed(self._seed, self._index, iteration)
+    self._env.random_state.seed(seed)
+    self._actor.seed(seed + 1)
+    self._actor.clear()
+    self._budget.remaining = self._config.unroll_length
+    episodes = []
+    while self._budget.remaining > 0:
+      result = self._loop.run_episode()
+      if not self._budget.cut:  # Finished by a drop or the time limit.
+        episodes.append(dict(self._env.summary(),
+                             episode_return=float(result['episode_return'])))
+    segment = {k: np.asarray(v) for k, v in self._actor.segment.items()}
+    return dict(segment=segment, episodes=episodes, seconds=time.time() - start)
+
+
+RemoteWorker = ray.remote(num_cpus=1)(Worker)

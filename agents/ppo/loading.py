@@ -1,0 +1,53 @@
+"""Loads a trained run (config.json and a checkpoint) into a deterministic actor."""
+
+import json
+import pathlib
+
+from agents.ppo import acting
+from agents.ppo import checkpoints
+from agents.ppo import config as config_module
+from agents.ppo import normalization
+
+
+class _Saved:
+  """Serves a checkpoint's variables to an actor (an Acme VariableSource)."""
+
+  def __init__(self, variables):
+    self._variables = variables
+
+  def get_variables(self, names):
+    return [self._variables[name] for name in names]
+
+
+def load_run(run_dir, checkpoint=None):
+  """Returns (settings, PPOConfig, saved state) of a run, or raises CheckpointError."""
+  run_dir = pathlib.Path(run_dir)
+  if not run_dir.is_dir():
+    raise checkpoints.CheckpointError(f'no run directory {run_dir}')
+  try:
+    settings = json.loads((run_dir / 'config.json').read_text())
+    config = config_module.PPOConfig(**dict(
+        settings['ppo'], hidden_sizes=tuple(settings['ppo']['hidden_sizes'])))
+  except FileNotFoundError:
+    raise checkpoints.CheckpointError(f'{run_dir} has no config.json') from None
+  except (ValueError, KeyError, TypeError) as e:
+    raise checkpoints.CheckpointError(f'{run_dir}/config.json is corrupt ({e})') from None
+  saved = (checkpoints.load(checkpoint) if checkpoint
+           else checkpoints.load_latest(run_dir / 'checkpoints'))
+  return settings, config, saved
+
+
+def greedy_actor(config, saved, observation_keys, action_size):
+  """An actor that takes the policy's mean action, with the run's normaliser."""
+  learner = saved['learner']
+  params = learner['state'][0]
+  variables = dict(
+      params=params,
+      observation_statistics=normalization.RunningStatistics(
+          *learner['observation_statistics']),
+      return_statistics=normalization.RunningStatistics(*learner['return_statistics'])
+      if config.normalize_values else None)
+  actor = acting.PPOActor(config, observation_keys, action_size, _Saved(variables),
+                          seed=0, deterministic=True)
+  actor.update()
+  return actor

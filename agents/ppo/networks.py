@@ -1,0 +1,83 @@
+"""The policy (a diagonal Gaussian) and the value function: two haiku MLPs."""
+
+import dataclasses
+from typing import Callable
+
+import distrax
+import haiku as hk
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+
+@dataclasses.dataclass(frozen=True)
+class PPONetworks:
+  init: Callable  # (rng, observation) -> params
+  apply: Callable  # (params, observation) -> (distrax distribution, value)
+
+
+def make_networks(action_size, hidden_sizes, initial_log_std):
+  """Separate policy and value MLPs; the policy's log std is state-independent."""
+
+  def forward(observation):
+    torso = hk.nets.MLP(list(hidden_sizes), activation=jax.nn.elu,
+                        activate_final=True, name='policy_torso')(observation)
+    # A near-zero initial mean: the untrained policy holds the grasp and
+    # explores around it, instead of drifting every joint one way.
+    mean = hk.Linear(action_size, w_init=hk.initializers.VarianceScaling(1e-4),
+                     name='policy_head')(torso)
+    log_std = hk.get_parameter(
+        'log_std', (action_size,), init=hk.initializers.Constant(initial_log_std))
+    value = hk.nets.MLP(list(hidden_sizes) + [1], activation=jax.nn.elu,
+                        name='value')(observation)
+    policy = distrax.MultivariateNormalDiag(mean, jnp.exp(log_std) * jnp.ones_like(mean))
+    return policy, value[..., 0]
+
+  transformed = hk.without_apply_rng(hk.transform(forward))
+  return PPONetworks(init=transformed.init, apply=transformed.apply)
+
+
+def _elu(x):
+  return np.where(x > 0, x, np.expm1(np.minimum(x, 0)))
+
+
+def _mlp(layers, x, activate_final=False):
+  for i, (w, b) in enumerate(layers):
+    x = x @ w + b
+    if activate_final or i < len(layers) - 1:
+      x = _elu(x)
+  return x
+
+
+class NumpyPolicy:
+  """The same networks evaluated in numpy, for acting one observation at a time.
+
+  At batch size 1 a jitted JAX call costs about 250 us on this machine's CPUs,
+  half an environment step; these few small matmuls cost a fraction of that.
+  `tests/test_ppo_learner.py` checks that both give the same outputs.
+  """
+
+  def __init__(self, params):
+    def layer(name):
+      return (np.asarray(params[name]['w'], np.float64),
+              np.asarray(params[name]['b'], np.float64))
+
+    def layers(prefix):
+      names = sorted((k for k in params if k.startswith(prefix + '/')),
+                     key=lambda k: int(k.rsplit('_', 1)[1]))
+      return [layer(name) for name in names]
+    self._torso = layers('policy_torso')
+    self._head = layer('policy_head')
+    self._value = layers('value')
+    self.std = np.exp(np.asarray(params['~']['log_std'], np.float64))
+    self._log_normalizer = -np.log(self.std).sum() - 0.5 * len(self.std) * np.log(2 * np.pi)
+
+  def mean(self, observation):
+    return _mlp([self._head], _mlp(self._torso, observation, activate_final=True))
+
+  def value(self, observation):
+    return float(_mlp(self._value, observation)[0])
+
+  def log_prob(self, action, mean):
+    z = (action - mean) / self.std
+    return float(self._log_normalizer - 0.5 * z @ z)

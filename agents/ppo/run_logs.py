@@ -1,0 +1,83 @@
+"""A run's metrics.csv (an Acme logger) and its learning-curve plot."""
+
+import csv
+import io
+import math
+import pathlib
+
+from acme.utils import loggers
+
+from dmgait import atomic
+
+COLUMNS = (
+    'iteration', 'env_steps', 'wall_time_s', 'steps_per_second', 'episodes',
+    'episode_return', 'rotation_rad', 'drop_rate', 'episode_length', 'loss',
+    'policy_loss', 'value_loss', 'entropy', 'approx_kl', 'clip_fraction',
+    'collect_s', 'learn_s')
+
+
+class MetricsCSV(loggers.Logger):
+  """One row per iteration; on resume, rows after the checkpoint are dropped."""
+
+  def __init__(self, path, resume_iteration=None):
+    self._path = pathlib.Path(path)
+    rows = []
+    if resume_iteration is not None and self._path.exists():
+      rows = [r for r in read(self._path) if int(r['iteration']) <= resume_iteration]
+    self._rows = rows
+    self._flush()
+
+  def write(self, data):
+    self._rows.append({k: data.get(k, '') for k in COLUMNS})
+    self._flush()
+
+  def _flush(self):
+    out = io.StringIO()
+    writer = csv.DictWriter(out, COLUMNS)
+    writer.writeheader()
+    writer.writerows(self._rows)
+    atomic.write_bytes(self._path, out.getvalue().encode())
+
+  def close(self):
+    pass
+
+
+def read(path):
+  with open(path, newline='') as f:
+    return list(csv.DictReader(f))
+
+
+def plot(csv_path, png_path, title):
+  """Writes the learning curve: return and radians turned per episode vs steps."""
+  import matplotlib  # pylint: disable=g-import-not-at-top
+  matplotlib.use('Agg')
+  from matplotlib import pyplot  # pylint: disable=g-import-not-at-top
+  rows = [r for r in read(csv_path) if r['episode_return'] not in ('', 'nan')]
+  steps = [int(r['env_steps']) / 1e6 for r in rows]
+  figure, (top, bottom) = pyplot.subplots(2, 1, figsize=(7, 6), sharex=True)
+  for axis, key, label in ((top, 'episode_return', 'episode return'),
+                           (bottom, 'rotation_rad', 'radians turned per episode')):
+    values = [float(r[key]) for r in rows]
+    axis.plot(steps, values, alpha=0.3, color='tab:blue')
+    axis.plot(steps, _smooth(values), color='tab:blue')
+    axis.set_ylabel(label)
+    axis.grid(alpha=0.3)
+  bottom.axhline(2 * math.pi, color='tab:red', ls='--', lw=1, label='one turn')
+  bottom.legend(loc='upper left')
+  bottom.set_xlabel('environment steps (millions)')
+  top.set_title(title)
+  figure.tight_layout()
+  buffer = io.BytesIO()
+  figure.savefig(buffer, format='png', dpi=100)
+  pyplot.close(figure)
+  atomic.write_bytes(png_path, buffer.getvalue())
+
+
+def _smooth(values, window=20):
+  out, total = [], 0.0
+  for i, v in enumerate(values):
+    total += v
+    if i >= window:
+      total -= values[i - window]
+    out.append(total / min(i + 1, window))
+  return out

@@ -1,0 +1,213 @@
+"""Trains a finger-gaiting policy with PPO: Ray workers running Acme loops, one learner.
+
+    python agents/run_ppo.py --task gait_sphere_z --num_steps 5000000
+
+Writes into --run_dir: config.json, metrics.csv (one row per iteration),
+learning_curve.png and checkpoints/ (atomic, the last few kept). --resume
+continues a run exactly where its last checkpoint left it.
+"""
+
+import dataclasses
+import json
+import math
+import os
+import pathlib
+import sys
+import time
+
+os.environ.setdefault('MUJOCO_GL', 'osmesa')
+# One thread per process: the workers own the cores.
+os.environ.setdefault('XLA_FLAGS', '--xla_cpu_multi_thread_eigen=false '
+                      'intra_op_parallelism_threads=1')
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent.parent))
+
+from absl import app  # pylint: disable=g-import-not-at-top
+from absl import flags
+import numpy as np
+
+from agents.ppo import checkpoints
+from agents.ppo import config as config_module
+from agents.ppo import run_logs
+from dmgait import atomic
+
+_DEFAULTS = config_module.PPOConfig()
+
+# The run.
+_TASK = flags.DEFINE_string('task', 'gait_sphere_z', 'Task of the hand domain.')
+_NUM_STEPS = flags.DEFINE_integer('num_steps', 5_000_000, 'Environment steps to train for.')
+_NUM_WORKERS = flags.DEFINE_integer('num_workers', os.cpu_count(), 'Ray workers collecting experience.')
+_SEED = flags.DEFINE_integer('seed', 0, 'Seed of the networks, the workers and their episodes.')
+_INIT = flags.DEFINE_enum('init', 'sgs', ['sgs', 'fixed'], 'Initial states: Stable Grasp Sampling or the fixed grasp.')
+_OBSERVATIONS = flags.DEFINE_list('observations', ['q', 'q_d', 'c', 't_n', 'n_hat'],
+                                  'Observation components the policy sees (the paper\'s ablations).')
+_DROP_PENALTY = flags.DEFINE_float('drop_penalty', 50.0, 'Reward lost on the step that drops the object (0: the paper\'s eq. 2 alone; see README).')
+_RUN_DIR = flags.DEFINE_string('run_dir', None, 'Where the run lives; default runs/<task>.')
+_RESUME = flags.DEFINE_bool('resume', False, 'Continue the run in --run_dir from its last checkpoint.')
+_RAY_ADDRESS = flags.DEFINE_string('ray_address', None, 'An existing Ray cluster; default a local one.')
+_CHECKPOINT_EVERY = flags.DEFINE_integer('checkpoint_every', 20, 'Iterations between checkpoints.')
+_KEEP_CHECKPOINTS = flags.DEFINE_integer('keep_checkpoints', 3, 'Checkpoints kept.')
+_PROGRESS = flags.DEFINE_bool('progress', True, 'Show a progress bar.')
+# PPO's hyper-parameters (agents/ppo/config.py documents each).
+_UNROLL_LENGTH = flags.DEFINE_integer('unroll_length', _DEFAULTS.unroll_length, 'Steps per worker per iteration.')
+_NUM_EPOCHS = flags.DEFINE_integer('num_epochs', _DEFAULTS.num_epochs, 'Passes over each batch.')
+_NUM_MINIBATCHES = flags.DEFINE_integer('num_minibatches', _DEFAULTS.num_minibatches, 'Minibatches per pass.')
+_LEARNING_RATE = flags.DEFINE_float('learning_rate', _DEFAULTS.learning_rate, 'Adam step size.')
+_MAX_GRAD_NORM = flags.DEFINE_float('max_grad_norm', _DEFAULTS.max_grad_norm, 'Gradient norm clip.')
+_DISCOUNT = flags.DEFINE_float('discount', _DEFAULTS.discount, 'Discount gamma.')
+_GAE_LAMBDA = flags.DEFINE_float('gae_lambda', _DEFAULTS.gae_lambda, 'GAE lambda.')
+_CLIP_EPSILON = flags.DEFINE_float('clip_epsilon', _DEFAULTS.clip_epsilon, 'PPO ratio clip.')
+_ENTROPY_COST = flags.DEFINE_float('entropy_cost', _DEFAULTS.entropy_cost, 'Entropy bonus weight.')
+_VALUE_COST = flags.DEFINE_float('value_cost', _DEFAULTS.value_cost, 'Value loss weight.')
+_NORMALIZE_VALUES = flags.DEFINE_bool('normalize_values', _DEFAULTS.normalize_values, 'Learn standardised returns.')
+_HIDDEN_SIZES = flags.DEFINE_list('hidden_sizes', [str(h) for h in _DEFAULTS.hidden_sizes], 'MLP widths.')
+_INITIAL_LOG_STD = flags.DEFINE_float('initial_log_std', _DEFAULTS.initial_log_std, 'Initial policy log std.')
+
+
+def fail(message):
+  """A one-line error and exit status 2, not a traceback."""
+  print(f'error: {message}', file=sys.stderr)
+  sys.exit(2)
+
+
+def flag_config():
+  return config_module.PPOConfig(
+      unroll_length=_UNROLL_LENGTH.value, num_epochs=_NUM_EPOCHS.value,
+      num_minibatches=_NUM_MINIBATCHES.value, learning_rate=_LEARNING_RATE.value,
+      max_grad_norm=_MAX_GRAD_NORM.value, discount=_DISCOUNT.value,
+      gae_lambda=_GAE_LAMBDA.value, clip_epsilon=_CLIP_EPSILON.value,
+      entropy_cost=_ENTROPY_COST.value, value_cost=_VALUE_COST.value,
+      normalize_values=_NORMALIZE_VALUES.value,
+      hidden_sizes=tuple(int(h) for h in _HIDDEN_SIZES.value),
+      initial_log_std=_INITIAL_LOG_STD.value)
+
+
+def main(argv):
+  del argv  # Unused.
+  run_dir = pathlib.Path(_RUN_DIR.value or f'runs/{_TASK.value}')
+
+  # 1. The run's settings: from the flags, or from the run being resumed.
+  if _RESUME.value:
+    if not (run_dir / 'config.json').is_file():
+      fail(f'cannot resume: {run_dir} has no config.json (is it a run directory?)')
+    try:
+      settings = json.loads((run_dir / 'config.json').read_text())
+      config = config_module.PPOConfig(**dict(
+          settings['ppo'], hidden_sizes=tuple(settings['ppo']['hidden_sizes'])))
+    except (ValueError, KeyError, TypeError) as e:
+      fail(f'cannot resume: {run_dir}/config.json is corrupt ({e})')
+    try:
+      saved = checkpoints.load_latest(run_dir / 'checkpoints')
+    except checkpoints.CheckpointError as e:
+      fail(f'cannot resume: {e}')
+    settings['num_steps'] = _NUM_STEPS.value  # A resumed run may train longer.
+  else:
+    if checkpoints.list_checkpoints(run_dir / 'checkpoints'):
+      fail(f'{run_dir} already holds a run; pass --resume or another --run_dir')
+    config = flag_config()
+    settings = dict(task=_TASK.value, init=_INIT.value, seed=_SEED.value,
+                    drop_penalty=_DROP_PENALTY.value,
+                    observations=list(_OBSERVATIONS.value), num_steps=_NUM_STEPS.value,
+                    num_workers=_NUM_WORKERS.value, ppo=dataclasses.asdict(config))
+    saved = None
+
+  # 2. Check the task and its options here, before any worker starts.
+  from dmgait import suite  # pylint: disable=g-import-not-at-top
+  task_kwargs = dict(init=settings['init'], observations=tuple(settings['observations']),
+                     drop_penalty=settings['drop_penalty'])
+  try:
+    probe = suite.load('hand', settings['task'], task_kwargs=dict(task_kwargs, bank_size=1,
+                                                                 cache_dir=None))
+  except ValueError as e:
+    fail(e)
+  from agents.ppo import collection  # pylint: disable=g-import-not-at-top
+  from agents.ppo import learning  # pylint: disable=g-import-not-at-top
+  from agents.ppo import networks as networks_module  # pylint: disable=g-import-not-at-top
+  observation_keys = collection.observation_keys(probe)
+  observation_size = sum(int(np.prod(probe.observation_spec()[k].shape))
+                         for k in observation_keys)
+  action_size = probe.action_spec().shape[0]
+  probe.close()
+  batch_size = settings['num_workers'] * config.unroll_length
+  if batch_size % config.num_minibatches:
+    fail(f'workers x unroll_length ({batch_size}) must divide into '
+         f'{config.num_minibatches} minibatches')
+  run_dir.mkdir(parents=True, exist_ok=True)
+  atomic.write_bytes(run_dir / 'config.json', json.dumps(settings, indent=2).encode())
+
+  # 3. Workers on Ray: an existing cluster, or a local one.
+  import ray  # pylint: disable=g-import-not-at-top
+  ray.init(address=_RAY_ADDRESS.value, num_cpus=None if _RAY_ADDRESS.value
+           else settings['num_workers'], include_dashboard=False,
+           log_to_driver=False, logging_level='ERROR')
+  workers = [collection.RemoteWorker.remote(settings['task'], task_kwargs, config,
+                                            settings['seed'], i)
+             for i in range(settings['num_workers'])]
+
+  # 4. The learner, fed by the workers one iteration at a time.
+  networks = networks_module.make_networks(
+      action_size, config.hidden_sizes, config.initial_log_std)
+  progress = dict(iteration=0, env_steps=0, wall_time_s=0.0)
+  if saved:
+    progress = {k: saved[k] for k in progress}
+  iteration_info = {}
+
+  def batches():
+    while True:
+      variables = dict(zip(
+          ('params', 'observation_statistics', 'return_statistics'),
+          learner.get_variables(['params', 'observation_statistics', 'return_statistics'])))
+      shared = ray.put(variables)
+      results = ray.get([w.collect.remote(shared, progress['iteration'])
+                         for w in workers])
+      iteration_info['episodes'] = [e for r in results for e in r['episodes']]
+      iteration_info['collect_s'] = max(r['seconds'] for r in results)
+      yield {k: np.stack([r['segment'][k] for r in results])
+             for k in results[0]['segment']}
+
+  learner = learning.PPOLearner(networks, config, observation_size,
+                                settings['seed'], iterator=batches())
+  if saved:
+    learner.restore(saved['learner'])
+  logger = run_logs.MetricsCSV(run_dir / 'metrics.csv',
+                               resume_iteration=progress['iteration'] if saved else None)
+
+  def checkpoint():
+    checkpoints.save(run_dir / 'checkpoints', progress['iteration'],
+                     dict(progress, learner=learner.save()), keep=_KEEP_CHECKPOINTS.value)
+    run_logs.plot(run_dir / 'metrics.csv', run_dir / 'learning_curve.png',
+                  f'{settings["task"]} ({settings["init"]})')
+
+  # 5. Train: collect, learn, log; checkpoint every few iterations.
+  from tqdm import tqdm  # pylint: disable=g-import-not-at-top
+  bar = tqdm(total=settings['num_steps'], initial=progress['env_steps'], unit='step',
+             disable=not _PROGRESS.value, dynamic_ncols=True)
+  last_return = float('nan')
+  while progress['env_steps'] < settings['num_steps']:
+    start = time.time()
+    learner.step()
+    seconds = time.time() - start
+    progress['iteration'] += 1
+    progress['env_steps'] += batch_size
+    progress['wall_time_s'] += seconds
+    episodes = iteration_info['episodes']
+    mean = lambda key: float(np.mean([e[key] for e in episodes])) if episodes else math.nan
+    if episodes:
+      last_return = mean('episode_return')
+    logger.write(dict(
+        progress, steps_per_second=batch_size / seconds, episodes=len(episodes),
+        episode_return=mean('episode_return'), rotation_rad=mean('rotation_rad'),
+        drop_rate=mean('dropped'), episode_length=mean('steps'),
+        collect_s=iteration_info['collect_s'],
+        learn_s=seconds - iteration_info['collect_s'], **learner.last_metrics))
+    bar.update(batch_size)
+    bar.set_postfix(sps=f'{batch_size / seconds:.0f}', ret=f'{last_return:.1f}',
+                    rot=f'{mean("rotation_rad"):.2f}')
+    if progress['iteration'] % _CHECKPOINT_EVERY.value == 0:
+      checkpoint()
+  checkpoint()
+  bar.close()
+  ray.shutdown()
+
+
+if __name__ == '__main__':
+  app.run(main)

@@ -1,0 +1,60 @@
+"""Physical episode metrics: radians turned about the axis, drops, contacts.
+
+A `dm_env` wrapper around a dmgait environment that integrates the object's
+angular velocity about the task axis over each episode and notes whether and
+when the object was dropped and how many fingertips held it at each step.
+"""
+
+import numpy as np
+
+from dmgait import wrappers
+
+
+class PhysicalMetrics(wrappers.EnvironmentWrapper):
+  """Passes timesteps through and keeps the current episode's physical metrics."""
+
+  def __init__(self, environment):
+    super().__init__(environment)
+    self._num_tips = len(environment.task.hand.fingertips)
+    self._start()
+
+  def _start(self):
+    self.rotation = 0.0  # Radians turned about the axis k so far.
+    self.held_spin = []  # w.k at each step with >= 3 fingertips on the object.
+    self.dropped = False
+    self.time_to_drop = None  # Seconds, when dropped.
+    self.contacts = np.zeros(self._num_tips + 1, int)  # Steps with n_c = 0..5.
+    self.steps = 0
+
+  def reset(self):
+    timestep = self._environment.reset()
+    self._start()
+    return timestep
+
+  def step(self, action):
+    timestep = self._environment.step(action)
+    if timestep.first():  # The environment restarted itself after a LAST.
+      self._start()
+      return timestep
+    task = self._environment.task
+    state = task.grasp_state
+    spin = float(state.angular_velocity @ task.axis)
+    self.rotation += spin * self._environment.control_timestep()
+    self.steps += 1
+    self.contacts[state.num_contacts] += 1
+    if state.num_contacts >= 3:
+      self.held_spin.append(spin)
+    if state.dropped and not self.dropped:
+      self.dropped = True
+      self.time_to_drop = self._environment.physics.time()
+    return timestep
+
+  def summary(self):
+    """The finished episode's metrics as a flat dict."""
+    return dict(
+        rotation_rad=self.rotation,
+        angvel_held=float(np.mean(self.held_spin)) if self.held_spin else 0.0,
+        dropped=self.dropped,
+        time_to_drop_s=self.time_to_drop,
+        steps=self.steps,
+        contacts=self.contacts.copy())

@@ -1,0 +1,102 @@
+"""The training and evaluation commands, end to end on a tiny budget, with real Ray workers."""
+
+import csv
+import json
+import os
+import subprocess
+import sys
+
+import pytest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+TINY = ['--unroll_length', '256', '--num_minibatches', '2', '--noprogress',
+        '--checkpoint_every', '1', '--hidden_sizes', '32,32']
+
+
+def run(script, *args):
+  return subprocess.run([sys.executable, os.path.join(ROOT, 'agents', script), *args],
+                        capture_output=True, text=True, cwd=ROOT,
+                        env=dict(os.environ, PYTHONWARNINGS='ignore'))
+
+
+def rows(run_dir):
+  with open(os.path.join(run_dir, 'metrics.csv'), newline='') as f:
+    return list(csv.DictReader(f))
+
+
+@pytest.mark.parametrize('workers', [1, 2])
+def test_smoke_run_writes_metrics_checkpoints_and_plot(tmp_path, workers):
+  run_dir = tmp_path / 'run'
+  result = run('run_ppo.py', '--num_steps', str(1536), '--num_workers', str(workers),
+               '--run_dir', str(run_dir), *TINY)
+  assert result.returncode == 0, result.stderr[-3000:]
+  metrics = rows(run_dir)
+  assert [int(r['env_steps']) for r in metrics] == list(
+      range(256 * workers, 1536 + 256 * workers - 1, 256 * workers))[:len(metrics)]
+  assert int(metrics[-1]['env_steps']) >= 1536
+  for column in ('episode_return', 'rotation_rad', 'drop_rate', 'loss', 'approx_kl',
+                 'entropy', 'steps_per_second'):
+    assert metrics[-1][column] != ''
+  assert os.listdir(run_dir / 'checkpoints')
+  assert (run_dir / 'learning_curve.png').stat().st_size > 1000
+  settings = json.loads((run_dir / 'config.json').read_text())
+  assert settings['num_workers'] == workers and settings['task'] == 'gait_sphere_z'
+
+
+def test_resume_reproduces_the_uninterrupted_run(tmp_path):
+  whole, split = tmp_path / 'whole', tmp_path / 'split'
+  args = ['--num_workers', '2', *TINY]
+  assert run('run_ppo.py', '--num_steps', '2560', '--run_dir', str(whole), *args).returncode == 0
+  assert run('run_ppo.py', '--num_steps', '1536', '--run_dir', str(split), *args).returncode == 0
+  resumed = run('run_ppo.py', '--num_steps', '2560', '--run_dir', str(split), '--resume', *args)
+  assert resumed.returncode == 0, resumed.stderr[-3000:]
+  assert len(rows(split)) == len(rows(whole)) == 5
+  for a, b in zip(rows(whole), rows(split)):
+    for column in ('env_steps', 'episode_return', 'loss', 'policy_loss', 'value_loss', 'approx_kl'):
+      assert a[column] == b[column], (column, a['iteration'])
+
+
+def test_evaluate_prints_physical_metrics_as_json(tmp_path):
+  run_dir = tmp_path / 'run'
+  assert run('run_ppo.py', '--num_steps', '512', '--num_workers', '1', '--run_dir',
+             str(run_dir), *TINY).returncode == 0
+  result = run('evaluate.py', '--run', str(run_dir), '--episodes', '2', '--json',
+               '--noise', 'q=0.01', '--perturbation_force', '0.5')
+  assert result.returncode == 0, result.stderr[-3000:]
+  report = json.loads(result.stdout.strip().splitlines()[-1])
+  for key in ('return_mean', 'rotation_rad_median', 'rotation_rad_mean', 'angvel_mean',
+              'drop_rate', 'time_to_drop_s_mean', 'contacts_histogram'):
+    assert key in report
+  assert report['episodes'] == 2 and len(report['contacts_histogram']) == 6
+  assert sum(report['contacts_histogram']) == pytest.approx(1.0, abs=1e-3)
+
+
+def _one_line_error(result, *fragments):
+  assert result.returncode != 0
+  assert 'Traceback' not in result.stderr
+  lines = [l for l in result.stderr.strip().splitlines() if l.startswith('error:')]
+  assert len(lines) == 1, result.stderr[-2000:]
+  for fragment in fragments:
+    assert fragment in lines[0]
+
+
+def test_bad_input_gives_one_line_errors(tmp_path):
+  _one_line_error(run('run_ppo.py', '--task', 'gait_cup_z', '--run_dir', str(tmp_path / 'a')),
+                  "Unknown task 'gait_cup_z'")
+  _one_line_error(run('run_ppo.py', '--observations', 'q,speed', '--run_dir', str(tmp_path / 'b')),
+                  "['speed']")
+  _one_line_error(run('run_ppo.py', '--resume', '--run_dir', str(tmp_path / 'missing')),
+                  'no config.json')
+  _one_line_error(run('evaluate.py', '--run', str(tmp_path / 'missing')), 'no run directory')
+  # A run whose only checkpoint is corrupt.
+  run_dir = tmp_path / 'corrupt'
+  assert run('run_ppo.py', '--num_steps', '256', '--num_workers', '1', '--run_dir',
+             str(run_dir), *TINY).returncode == 0
+  for checkpoint in (run_dir / 'checkpoints').iterdir():
+    checkpoint.write_bytes(b'garbage')
+  _one_line_error(run('evaluate.py', '--run', str(run_dir)), 'corrupt')
+  _one_line_error(run('run_ppo.py', '--resume', '--run_dir', str(run_dir), *TINY), 'corrupt')
+  (run_dir / 'config.json').write_text('{not json')
+  _one_line_error(run('evaluate.py', '--run', str(run_dir)), 'config.json is corrupt')
+  _one_line_error(run('run_ppo.py', '--run_dir', str(run_dir), '--num_steps', '256', *TINY),
+                  'already holds a run')
