@@ -115,17 +115,17 @@ def main(argv):
   task_kwargs = dict(init=settings['init'], observations=tuple(settings['observations']),
                      drop_penalty=settings['drop_penalty'])
   try:
-    probe = suite.load('hand', settings['task'], task_kwargs=dict(task_kwargs, bank_size=1,
-                                                                 cache_dir=None))
+    probe = suite.load('hand', settings['task'], task_kwargs=task_kwargs)  # No reset.
   except ValueError as e:
     fail(e)
   from agents.ppo import collection  # pylint: disable=g-import-not-at-top
   from agents.ppo import learning  # pylint: disable=g-import-not-at-top
   from agents.ppo import networks as networks_module  # pylint: disable=g-import-not-at-top
+  from acme import specs  # pylint: disable=g-import-not-at-top
+  spec = specs.make_environment_spec(probe)
   observation_keys = collection.observation_keys(probe)
-  observation_size = sum(int(np.prod(probe.observation_spec()[k].shape))
-                         for k in observation_keys)
-  action_size = probe.action_spec().shape[0]
+  observation_size = sum(int(np.prod(spec.observations[k].shape)) for k in observation_keys)
+  action_size = spec.actions.shape[0]
   probe.close()
   batch_size = settings['num_workers'] * config.unroll_length
   if batch_size % config.num_minibatches:

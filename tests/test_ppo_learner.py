@@ -117,3 +117,18 @@ def test_numpy_policy_matches_the_haiku_networks():
     action = np.asarray(policy.loc) + 0.3
     assert fast.log_prob(action, fast.mean(observation)) == pytest.approx(
         float(policy.log_prob(action)), rel=1e-4)
+
+
+def test_value_normalisation_learns_standardised_returns():
+  config = config_module.PPOConfig(num_minibatches=1, num_epochs=2, hidden_sizes=(16,),
+                                   normalize_values=True)
+  nets = networks.make_networks(3, config.hidden_sizes, config.initial_log_std)
+  learner = learning.PPOLearner(nets, config, 6, seed=0, iterator=iter([]))
+  segments = _batch(np.random.RandomState(5))
+  segments['reward'] = segments['reward'] * 100.0 + 50.0  # Large, offset returns.
+  learner.learn(segments)
+  (statistics,) = learner.get_variables(['return_statistics'])
+  assert statistics.count == segments['reward'].size
+  assert statistics.mean[0] > 100.0 and statistics.std[0] > 10.0
+  assert np.isfinite(learner.last_metrics['value_loss'])
+  assert learner.last_metrics['value_loss'] < 10.0  # Standardised targets.

@@ -24,11 +24,11 @@ def rows(run_dir):
     return list(csv.DictReader(f))
 
 
-@pytest.mark.parametrize('workers', [1, 2])
-def test_smoke_run_writes_metrics_checkpoints_and_plot(tmp_path, workers):
+@pytest.mark.parametrize('workers,init', [(1, 'fixed'), (2, 'sgs')])
+def test_smoke_run_writes_metrics_checkpoints_and_plot(tmp_path, workers, init):
   run_dir = tmp_path / 'run'
   result = run('run_ppo.py', '--num_steps', str(1536), '--num_workers', str(workers),
-               '--run_dir', str(run_dir), *TINY)
+               '--init', init, '--run_dir', str(run_dir), *TINY)
   assert result.returncode == 0, result.stderr[-3000:]
   metrics = rows(run_dir)
   assert [int(r['env_steps']) for r in metrics] == list(
@@ -40,7 +40,7 @@ def test_smoke_run_writes_metrics_checkpoints_and_plot(tmp_path, workers):
   assert os.listdir(run_dir / 'checkpoints')
   assert (run_dir / 'learning_curve.png').stat().st_size > 1000
   settings = json.loads((run_dir / 'config.json').read_text())
-  assert settings['num_workers'] == workers and settings['task'] == 'gait_sphere_z'
+  assert settings['num_workers'] == workers and settings['init'] == init
 
 
 def test_resume_reproduces_the_uninterrupted_run(tmp_path):
