@@ -41,14 +41,11 @@ def main(argv):
     env = suite.load('hand', name, task_kwargs=dict(random=0))
     env.reset()
     sampler = env.task.initializer
-    bank = sampler.bank
     held = 0
-    count = min(_GRASPS.value, len(bank['qpos']))
+    count = min(_GRASPS.value, len(sampler.bank['qpos']))
     for i in range(count):
       env.reset()
-      for field in ('qpos', 'qvel', 'ctrl'):  # Grasp i, not a random draw.
-        getattr(env.physics.data, field)[:] = bank[field][i]
-      env.physics.forward()
+      sampler.restore(env.physics, i)  # Grasp i, not a random draw.
       held += seconds_held(env, _HOLD.value) >= _HOLD.value
     fixed = suite.load('hand', name, task_kwargs=dict(random=0, init='fixed'))
     fixed.reset()

@@ -6,13 +6,14 @@ seconds; the soft contacts resolve any overlap. SGS draws many such grasps into
 a bank on disk, so a reset only copies a stored state and never recompiles.
 """
 
+from dm_control import composer
 import mujoco
 import numpy as np
-from dm_control import composer
 
 from dmgait import grasp
 from dmgait import grasp_bank
 from dmgait import inverse_kinematics
+from dmgait import task as task_module
 
 
 # Bump when the sampling code changes, so banks on disk are rebuilt.
@@ -40,7 +41,7 @@ class _SettledGrasps(composer.Initializer):
   def __init__(self, hand, obj, axis, settle_time):
     self._hand = hand
     self._object = obj
-    self._axis = np.asarray(axis, float) / np.linalg.norm(axis)
+    self._axis = task_module.unit_axis(axis)
     self._settle_time = float(settle_time)
     self._bank = None
     self._bank_key = None
@@ -48,7 +49,11 @@ class _SettledGrasps(composer.Initializer):
 
   @property
   def bank(self):
-    """The grasps, loaded or built at the first reset: arrays `qpos`, `qvel`, `ctrl`, `contacts` and int `attempts`."""
+    """The grasps, loaded or built at the first reset.
+
+    A dict of arrays `qpos`, `qvel`, `ctrl`, `contacts` (one row per grasp) and
+    the int `attempts` it took to find them.
+    """
     return self._bank
 
   @property
@@ -62,8 +67,8 @@ class _SettledGrasps(composer.Initializer):
 
   def _params(self):
     """Everything besides the compiled model that the grasps depend on."""
-    return dict(kind=type(self).__name__, version=_ALGORITHM_VERSION, axis=self._axis.round(9).tolist(),
-                settle_time=self._settle_time)
+    return dict(kind=type(self).__name__, version=_ALGORITHM_VERSION,
+                axis=self._axis.round(9).tolist(), settle_time=self._settle_time)
 
   def after_compile(self, physics, monitor):
     """Marks the grasps for a check against the newly compiled model.
@@ -92,7 +97,7 @@ class _SettledGrasps(composer.Initializer):
     self._frame_rot = frame.xmat.reshape(3, 3).copy()
     self._frame_quat = np.zeros(4)
     mujoco.mju_mat2Quat(self._frame_quat, frame.xmat.copy())
-    self._geom_id = np.zeros(1, np.int32)
+    self._ray_geom = np.zeros(1, np.int32)  # mj_ray writes the hit geom here.
     self._scratch = mujoco.MjData(physics.model.ptr)
     self._tip_radius = float(physics.bind(self._hand.fingertips[0]).size[0])
     self._bank = self._make_bank(physics, key)
@@ -126,7 +131,7 @@ class _SettledGrasps(composer.Initializer):
         ray = direction + nudge
         ray /= np.linalg.norm(ray)
         hit = mujoco.mj_ray(physics.model.ptr, data, centre + far * ray, -ray,
-                            _OBJECT_GROUP, 1, -1, self._geom_id)
+                            _OBJECT_GROUP, 1, -1, self._ray_geom)
         if hit >= 0:
           break
       if hit < 0:
@@ -162,10 +167,13 @@ class _SettledGrasps(composer.Initializer):
   def __call__(self, physics, random_state):
     if self._compiled:
       self._prepare(physics)
-    i = random_state.randint(len(self._bank['qpos']))
-    physics.data.qpos[:] = self._bank['qpos'][i]
-    physics.data.qvel[:] = self._bank['qvel'][i]
-    physics.data.ctrl[:] = self._bank['ctrl'][i]
+    self.restore(physics, random_state.randint(len(self._bank['qpos'])))
+
+  def restore(self, physics, index):
+    """Puts the simulation in banked grasp `index`."""
+    physics.data.qpos[:] = self._bank['qpos'][index]
+    physics.data.qvel[:] = self._bank['qvel'][index]
+    physics.data.ctrl[:] = self._bank['ctrl'][index]
     physics.forward()
 
 

@@ -46,6 +46,14 @@ OBSERVATION_COMPONENTS = {
 }
 
 
+def unit_axis(axis):
+  """`axis` scaled to unit length; ValueError unless a finite non-zero 3-vector."""
+  axis = np.asarray(axis, float)
+  if axis.shape != (3,) or not np.isfinite(axis).all() or not np.linalg.norm(axis):
+    raise ValueError(f'axis must be a non-zero 3-vector, got {axis!r}.')
+  return axis / np.linalg.norm(axis)
+
+
 class Gait(composer.Task):
   """Turn an object about a fixed unit axis of the hand, fingertips only."""
 
@@ -71,9 +79,6 @@ class Gait(composer.Task):
       log_observables: also put the reward's inputs and the object's state in
         every observation, for logging (the policy must not read them).
     """
-    axis = np.asarray(axis, float)
-    if axis.shape != (3,) or not np.isfinite(axis).all() or not np.linalg.norm(axis):
-      raise ValueError(f'axis must be a non-zero 3-vector, got {axis!r}.')
     unknown = set(observations) - set(OBSERVATION_COMPONENTS)
     if unknown or not observations:
       raise ValueError(
@@ -84,7 +89,7 @@ class Gait(composer.Task):
     if perturbation_force < 0 or perturbation_rate <= 0:
       raise ValueError('perturbation_force must be >= 0 and perturbation_rate > 0, '
                        f'got {perturbation_force} and {perturbation_rate}.')
-    self._axis = axis / np.linalg.norm(axis)
+    self._axis = unit_axis(axis)
     self._hand = hand
     self._object = obj
     self._initializer = initializer

@@ -20,9 +20,7 @@ def test_banked_grasps_touch_with_at_least_two_fingertips(make_env, tmp_path):
   sampler = env.task.initializer
   counts = []
   for i in range(30):  # Restore each grasp and let the task's own sensors judge.
-    for field in ('qpos', 'qvel', 'ctrl'):
-      getattr(env.physics.data, field)[:] = sampler.bank[field][i]
-    env.physics.forward()
+    sampler.restore(env.physics, i)
     env.task.after_step(env.physics, env.random_state)
     state = env.task.grasp_state
     assert state.num_contacts >= 2 and not state.dropped
