@@ -11,7 +11,6 @@ from dmgait import assets
 from dmgait import touch
 
 NUM_FINGERS = 5
-JOINTS_PER_FINGER = 3
 
 
 def _as_slice(indices):

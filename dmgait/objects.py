@@ -54,15 +54,6 @@ class Object(composer.Entity):
     """Where the free joint's 7 coordinates (position, quaternion) start in qpos."""
     return self._qpos_address
 
-  def radius(self, physics):
-    """The radius of the sphere with the object's mass and mean inertia (m).
-
-    Exact for the sphere, between the inscribed and circumscribed radii for the
-    others: the size the grasp samplers place fingertips around.
-    """
-    inertia = physics.model.body_inertia[self._body_id].mean()
-    return float(np.sqrt(2.5 * inertia / physics.model.body_mass[self._body_id]))
-
   def velocity(self, physics):
     """[angular, linear] velocity of the object's centre in the world frame."""
     mujoco.mj_objectVelocity(physics.model.ptr, physics.data.ptr,

@@ -30,7 +30,6 @@ class FingertipTouch:
       force_noise: standard deviation of relative Gaussian noise on a sensed
         normal force (0.25 means 25 %).
     """
-    self._num_fingertips = num_fingertips
     self._position_noise = float(position_noise)
     self._force_noise = float(force_noise)
     self.positions = np.zeros((num_fingertips, 3))
