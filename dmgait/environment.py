@@ -1,21 +1,63 @@
-"""A composer Environment that runs a control step's physics in one `mj_step` call.
+"""A composer Environment that runs a control step's physics in two `mj_step` calls.
 
 Composer steps the physics one timestep at a time, so that substep hooks and
 per-substep observation updates can run between them. dmgait tasks use
-neither, so the 25 physics steps of a control step go to MuJoCo in one call,
-with sensors off, and one `mj_forward` then brings every reading (contacts,
-their forces, the touch and grasp sensors) to the state the agent observes.
-The Python cost per control step is paid once (`python -m dmgait.benchmark`).
+neither, so the 25 physics steps of a control step go to MuJoCo in two calls:
+24 with sensors off, then the last one with sensors on. MuJoCo evaluates
+sensors at the start of a step, so the touch, contact and object readings
+describe the state one physics step (2 ms) before the control step ends, as
+acceleration-stage sensors do after dm_control's own `Physics.step`; joint
+positions, set-points and the rest of `physics.data` describe the end. The
+Python cost per control step is paid once (`python -m dmgait.benchmark`).
+
+Composer's observation updater keeps a buffer and an update schedule per
+observable, for delayed, aggregated or multi-step observations. When every
+enabled observable is read once per control step, undelayed (dmgait's are),
+the updater here skips them and reads each observable once, when the step's
+observation is asked for; otherwise it is composer's updater unchanged.
 """
 
 from dm_control import composer
 from dm_control.composer import observation
 import mujoco
+import numpy as np
 
 _SENSORS_OFF = int(mujoco.mjtDisableBit.mjDSBL_SENSOR)
 # The updater is told of two substeps and updated twice per control step: at
 # one substep its schedule planning leaves its fast path.
 _UPDATER_STEPS = 2
+
+
+class _Updater(observation.Updater):
+  """composer's `Updater`, reading plain observables directly."""
+
+  def reset(self, physics, random_state):
+    super().reset(physics, random_state)
+    self._direct = not self._is_nested and all(
+        enabled.update_interval == 1 and enabled.delay == 0
+        and enabled.buffer_size == 1 and enabled.observable.aggregator is None
+        and self._strip_singleton_buffer_dim
+        for enabled in self._enabled_list)
+    self._reads = [(name, enabled.observation_callable, enabled.buffer.dtype)
+                   for name, enabled in self._enabled_structure.items()]
+    self._stepped = False  # The reset's observation is in the buffers.
+
+  def prepare_for_next_control_step(self):
+    if not self._direct:
+      super().prepare_for_next_control_step()
+
+  def update(self):
+    if self._direct:
+      self._step_counter += 1
+      self._stepped = True
+    else:
+      super().update()
+
+  def get_observation(self):
+    if not (self._direct and self._stepped):
+      return super().get_observation()
+    return type(self._enabled_structure)(
+        (name, np.array(read(), dtype)) for name, read, dtype in self._reads)
 
 
 class Environment(composer.Environment):
@@ -43,16 +85,19 @@ class Environment(composer.Environment):
   def _make_observation_updater(self):
     pad = (self._delayed_observation_padding ==
            composer.ObservationPadding.INITIAL_VALUE)
-    return observation.Updater(self._task.observables, _UPDATER_STEPS,
+    return _Updater(self._task.observables, _UPDATER_STEPS,
                                self._strip_singleton_obs_buffer_dim, pad)
 
   def _substep(self, action):
-    model, data = self._physics.model.ptr, self._physics.data.ptr
-    with self._physics.check_invalid_state():
-      model.opt.disableflags |= _SENSORS_OFF
-      try:
-        mujoco.mj_step(model, data, self._physics_steps_per_control_step)
-      finally:
-        model.opt.disableflags &= ~_SENSORS_OFF
-      mujoco.mj_forward(model, data)
+    physics = self._physics
+    model, data = physics.model.ptr, physics.data.ptr
+    with physics.check_invalid_state():
+      if self._physics_steps_per_control_step > 1:
+        options = model.opt
+        options.disableflags |= _SENSORS_OFF
+        try:
+          mujoco.mj_step(model, data, self._physics_steps_per_control_step - 1)
+        finally:
+          options.disableflags &= ~_SENSORS_OFF
+      mujoco.mj_step(model, data)
     self._observation_updater.update()

@@ -21,18 +21,14 @@ DROP_DISTANCE = 0.06
 class GraspState:
   angular_velocity: np.ndarray  # The object's w in the hand frame (rad/s).
   fingertips_touching: np.ndarray  # Bool per fingertip: it touches the object.
+  num_contacts: int  # n_c: how many fingertips touch the object.
   other_hand_contact: bool  # A link or the palm touches the object.
   dropped: bool  # Resting on the palm or the table, or out of reach.
 
   @classmethod
   def empty(cls, num_fingertips):
     """Nothing touching, nothing moving: the state before the first reset."""
-    return cls(np.zeros(3), np.zeros(num_fingertips, bool), False, False)
-
-  @property
-  def num_contacts(self):
-    """n_c: how many fingertips touch the object."""
-    return int(self.fingertips_touching.sum())
+    return cls(np.zeros(3), np.zeros(num_fingertips, bool), 0, False, False)
 
 
 class GraspMonitor:
@@ -82,12 +78,15 @@ class GraspMonitor:
   def read(self, physics):
     """Returns the `GraspState` of the current sensor readings."""
     readings = physics.data.ptr.sensordata[self._readings]
-    position = readings[0:3] - GRASP_CENTRE
-    tips = readings[6:6 + self._num_tips] > 0
-    hand, palm, total = readings[6 + self._num_tips:].tolist()
+    values = readings.tolist()  # Python floats: cheaper than numpy for 14 numbers.
+    cx, cy, cz = GRASP_CENTRE
+    x, y, z = values[0] - cx, values[1] - cy, values[2] - cz
+    tips = values[6:6 + self._num_tips]
+    num_contacts = self._num_tips - tips.count(0.0)
+    hand, palm, total = values[6 + self._num_tips:]
     return GraspState(
         angular_velocity=readings[3:6].copy(),
-        fingertips_touching=tips,
-        other_hand_contact=hand > tips.sum(),
-        dropped=palm > 0 or total > hand
-        or float(position @ position) > DROP_DISTANCE**2)
+        fingertips_touching=readings[6:6 + self._num_tips] > 0,
+        num_contacts=num_contacts,
+        other_hand_contact=hand > num_contacts,
+        dropped=palm > 0 or total > hand or x * x + y * y + z * z > DROP_DISTANCE**2)

@@ -56,6 +56,8 @@ class Hand(composer.Entity):
         self._mjcf_root.find('body', f'finger{i}') for i in range(NUM_FINGERS))
     self._touch_sensors = tuple(
         self._mjcf_root.find('sensor', f'finger{i}_touch') for i in range(NUM_FINGERS))
+    self._tip_centre_sensors = tuple(
+        self._mjcf_root.find('sensor', f'finger{i}_tip_centre') for i in range(NUM_FINGERS))
     self._palm = self._mjcf_root.find('geom', 'palm')
     self._palm_frame = self._mjcf_root.find('site', 'palm_frame')
     self._noise = dict(q=joint_position_noise, q_d=joint_setpoint_noise)
@@ -114,8 +116,8 @@ class Hand(composer.Entity):
     self._qpos_index = _as_slice(physics.bind(self._joints).qposadr)
     self._actuator_index = _as_slice(physics.bind(self._actuators).element_id)
     self._touch.after_compile(
-        physics, sensors=self._touch_sensors,
-        fingertip_geom_ids=physics.bind(self._fingertips).element_id,
+        physics, contact_sensors=self._touch_sensors,
+        centre_sensors=self._tip_centre_sensors,
         frame_site_id=physics.bind(self._palm_frame).element_id)
 
   def initialize_episode(self, physics, random_state):

@@ -13,6 +13,8 @@ The episode ends with discount 0 when the object is dropped: it touches the palm
 or the table, or its centre strays out of the fingers' reach (`dmgait.grasp`).
 """
 
+import math
+
 from dm_control import composer
 from dm_control.composer.observation import observable
 from dm_env import specs
@@ -201,9 +203,11 @@ class Gait(composer.Task):
   def _set_state(self, state):
     """Computes the reward's inputs and the reward once per control step."""
     self._state = state
-    self._spin = float(state.angular_velocity @ self._axis)
-    speed = float(np.sqrt(state.angular_velocity @ state.angular_velocity))
-    self._axis_angle = (float(np.arccos(min(1.0, max(-1.0, self._spin / speed))))
+    wx, wy, wz = state.angular_velocity.tolist()
+    kx, ky, kz = self._axis.tolist()
+    self._spin = wx * kx + wy * ky + wz * kz
+    speed = math.sqrt(wx * wx + wy * wy + wz * wz)
+    self._axis_angle = (math.acos(min(1.0, max(-1.0, self._spin / speed)))
                         if speed > 1e-9 else 0.0)
     held = (state.num_contacts >= 3 and self._axis_angle <= PHI_MAX
             and not state.other_hand_contact)

@@ -153,12 +153,19 @@
   </actuator>
 
   <!-- Touch: every contact of each fingertip, up to three at a time, as MuJoCo
-    reports them: normal force first in the contact frame, then the position. -->
+    reports them: normal force first in the contact frame, then the position;
+    then each fingertip sphere's centre in the hand frame, which the contact
+    normal is derived from. -->
   <sensor>
     <contact name="finger0_touch" geom1="finger0_tip" num="3" data="found force pos" reduce="none"/>
     <contact name="finger1_touch" geom1="finger1_tip" num="3" data="found force pos" reduce="none"/>
     <contact name="finger2_touch" geom1="finger2_tip" num="3" data="found force pos" reduce="none"/>
     <contact name="finger3_touch" geom1="finger3_tip" num="3" data="found force pos" reduce="none"/>
     <contact name="finger4_touch" geom1="finger4_tip" num="3" data="found force pos" reduce="none"/>
+    <framepos name="finger0_tip_centre" objtype="site" objname="finger0_tip" reftype="site" refname="palm_frame"/>
+    <framepos name="finger1_tip_centre" objtype="site" objname="finger1_tip" reftype="site" refname="palm_frame"/>
+    <framepos name="finger2_tip_centre" objtype="site" objname="finger2_tip" reftype="site" refname="palm_frame"/>
+    <framepos name="finger3_tip_centre" objtype="site" objname="finger3_tip" reftype="site" refname="palm_frame"/>
+    <framepos name="finger4_tip_centre" objtype="site" objname="finger4_tip" reftype="site" refname="palm_frame"/>
   </sensor>
 </mujoco>
