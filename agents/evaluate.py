@@ -65,6 +65,7 @@ def main(argv):
     fail(e)
   from dmgait import metrics  # pylint: disable=g-import-not-at-top
   from dmgait import suite  # pylint: disable=g-import-not-at-top
+  from dmgait import task as task_module  # pylint: disable=g-import-not-at-top
   from agents.ppo import collection  # pylint: disable=g-import-not-at-top
   task = _TASK.value or settings['task']
   task_kwargs = dict(
@@ -95,6 +96,10 @@ def main(argv):
   env.close()
 
   rotations = np.array([e['rotation_rad'] for e in episodes])
+  # A dropped object turns no further: its last reading stands for later marks.
+  marks = round(task_module.TIME_LIMIT / metrics.MARK_SECONDS)
+  by_time = np.median([(e['rotation_marks'] + [e['rotation_rad']] * marks)[:marks]
+                       for e in episodes], axis=0)
   drops = [e['time_to_drop_s'] for e in episodes if e['dropped']]
   contacts = np.sum([e['contacts'] for e in episodes], axis=0)
   held = [e['angvel_held'] for e in episodes]
@@ -104,6 +109,8 @@ def main(argv):
       return_mean=float(np.mean([e['episode_return'] for e in episodes])),
       rotation_rad_median=float(np.median(rotations)),
       rotation_rad_mean=float(np.mean(rotations)),
+      rotation_rad_median_by_time={
+          f'{(i + 1) * metrics.MARK_SECONDS:g}': float(v) for i, v in enumerate(by_time)},
       angvel_mean=float(np.mean(held)),
       drop_rate=len(drops) / len(episodes),
       time_to_drop_s_mean=float(np.mean(drops)) if drops else None,
@@ -118,6 +125,8 @@ def main(argv):
   print(f'  radians turned (median)     {result["rotation_rad_median"]:9.2f}   '
         f'({result["rotation_rad_median"] / (2 * np.pi):.2f} turns)')
   print(f'  radians turned (mean)       {result["rotation_rad_mean"]:9.2f}')
+  print('  ... by time (median)        ' + '  '.join(
+      f'{t} s: {v:.2f}' for t, v in result['rotation_rad_median_by_time'].items()))
   print(f'  w.k while held (mean rad/s) {result["angvel_mean"]:9.3f}')
   print(f'  drop rate                   {result["drop_rate"]:9.1%}')
   ttd = result['time_to_drop_s_mean']

@@ -33,13 +33,13 @@ class _Updater(observation.Updater):
 
   def reset(self, physics, random_state):
     super().reset(physics, random_state)
-    self._direct = not self._is_nested and all(
+    self._direct = (not self._is_nested and self._strip_singleton_buffer_dim and all(
         enabled.update_interval == 1 and enabled.delay == 0
         and enabled.buffer_size == 1 and enabled.observable.aggregator is None
-        and self._strip_singleton_buffer_dim
-        for enabled in self._enabled_list)
+        for enabled in self._enabled_list))
     self._reads = [(name, enabled.observation_callable, enabled.buffer.dtype)
-                   for name, enabled in self._enabled_structure.items()]
+                   for name, enabled in self._enabled_structure.items()
+                   ] if self._direct else []
     self._stepped = False  # The reset's observation is in the buffers.
 
   def prepare_for_next_control_step(self):

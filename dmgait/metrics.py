@@ -9,6 +9,10 @@ import numpy as np
 
 from dmgait import wrappers
 
+# How often (s) the radians turned so far are noted: when in an episode the
+# object turns (early in-grasp twists, or steadily, gait after gait).
+MARK_SECONDS = 5.0
+
 
 class PhysicalMetrics(wrappers.EnvironmentWrapper):
   """Passes timesteps through and keeps the current episode's physical metrics."""
@@ -16,10 +20,12 @@ class PhysicalMetrics(wrappers.EnvironmentWrapper):
   def __init__(self, environment):
     super().__init__(environment)
     self._num_tips = len(environment.task.hand.fingertips)
+    self._mark_steps = round(MARK_SECONDS / environment.control_timestep())
     self._start()
 
   def _start(self):
     self.rotation = 0.0  # Radians turned about the axis k so far.
+    self.rotation_marks = []  # `rotation` at every MARK_SECONDS of the episode.
     self.held_spin = []  # w.k at each step with >= 3 fingertips on the object.
     self.dropped = False
     self.time_to_drop = None  # Seconds, when dropped.
@@ -41,6 +47,8 @@ class PhysicalMetrics(wrappers.EnvironmentWrapper):
     spin = float(state.angular_velocity @ task.axis)
     self.rotation += spin * self._environment.control_timestep()
     self.steps += 1
+    if self.steps % self._mark_steps == 0:
+      self.rotation_marks.append(self.rotation)
     self.contacts[state.num_contacts] += 1
     if state.num_contacts >= 3:
       self.held_spin.append(spin)
@@ -53,6 +61,7 @@ class PhysicalMetrics(wrappers.EnvironmentWrapper):
     """The finished episode's metrics as a flat dict."""
     return dict(
         rotation_rad=self.rotation,
+        rotation_marks=list(self.rotation_marks),
         angvel_held=float(np.mean(self.held_spin)) if self.held_spin else 0.0,
         dropped=self.dropped,
         time_to_drop_s=self.time_to_drop,

@@ -68,6 +68,7 @@ def test_evaluate_prints_physical_metrics_as_json(tmp_path):
               'drop_rate', 'time_to_drop_s_mean', 'contacts_histogram'):
     assert key in report
   assert report['episodes'] == 2 and len(report['contacts_histogram']) == 6
+  assert list(report['rotation_rad_median_by_time']) == ['5', '10', '15', '20', '25', '30']
   assert sum(report['contacts_histogram']) == pytest.approx(1.0, abs=1e-3)
 
 
