@@ -144,6 +144,11 @@ class Gait(composer.Task):
     return self._axis
 
   @property
+  def action_scale(self):
+    """Set-point change (rad) per control step at action 1."""
+    return self._action_scale
+
+  @property
   def initializer(self):
     return self._initializer
 

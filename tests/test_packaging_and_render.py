@@ -70,3 +70,12 @@ def test_render_command_rejects_an_unknown_task(tmp_path):
   assert result.returncode != 0
   assert "Unknown task 'gait_cup_z'" in result.stderr
   assert 'Traceback' not in result.stderr
+
+
+def test_render_command_needs_the_fixed_grasp_for_the_scripted_gait(tmp_path):
+  result = subprocess.run(
+      [sys.executable, '-m', 'dmgait.render', 'gait_sphere_z', '--actions', 'scripted',
+       '--out', str(tmp_path / 'x.mp4')], capture_output=True, text=True)
+  assert result.returncode != 0
+  assert '--init fixed' in result.stderr
+  assert 'Traceback' not in result.stderr

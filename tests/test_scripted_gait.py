@@ -1,0 +1,32 @@
+"""The hand can finger-gait: the scripted gait turns round objects past a full turn."""
+
+import numpy as np
+import pytest
+
+from dmgait import metrics
+from dmgait import scripted_gait
+
+
+@pytest.mark.parametrize('task_name', ['gait_sphere_z', 'gait_cylinder_z'])
+def test_the_scripted_gait_turns_round_objects_a_full_turn_in_an_episode(make_env, task_name):
+  env = metrics.PhysicalMetrics(make_env(task_name, init='fixed'))
+  policy = scripted_gait.ScriptedGait(env)
+  timestep = env.reset()
+  touching = [env.task.grasp_state.fingertips_touching.copy()]
+  while not timestep.last():
+    timestep = env.step(policy(timestep))
+    touching.append(env.task.grasp_state.fingertips_touching.copy())
+  summary = env.summary()
+  assert not summary['dropped']
+  assert summary['rotation_rad'] > 2 * np.pi
+  # A gait, not in-grasp motion: every fingertip leaves the object and comes back.
+  touching = np.array(touching)
+  for tip in range(5):
+    breaks = np.flatnonzero(touching[:-1, tip] & ~touching[1:, tip])
+    assert len(breaks) >= 3, tip
+  assert summary['contacts'][:3].sum() == 0  # Always three or more fingertips hold.
+
+
+def test_the_scripted_gait_is_about_z_only(make_env):
+  with pytest.raises(ValueError, match='about z'):
+    scripted_gait.ScriptedGait(make_env('gait_sphere_x', init='fixed'))
