@@ -61,6 +61,7 @@ _VALUE_COST = flags.DEFINE_float('value_cost', _DEFAULTS.value_cost, 'Value loss
 _NORMALIZE_VALUES = flags.DEFINE_bool('normalize_values', _DEFAULTS.normalize_values, 'Learn standardised returns.')
 _HIDDEN_SIZES = flags.DEFINE_list('hidden_sizes', [str(h) for h in _DEFAULTS.hidden_sizes], 'MLP widths.')
 _INITIAL_LOG_STD = flags.DEFINE_float('initial_log_std', _DEFAULTS.initial_log_std, 'Initial policy log std.')
+_PRIVILEGED_VALUE = flags.DEFINE_bool('privileged_value', _DEFAULTS.privileged_value, 'The value also sees the object\'s state (simulation only); the policy does not.')
 
 
 def fail(message):
@@ -78,7 +79,7 @@ def flag_config():
       entropy_cost=_ENTROPY_COST.value, value_cost=_VALUE_COST.value,
       normalize_values=_NORMALIZE_VALUES.value,
       hidden_sizes=tuple(int(h) for h in _HIDDEN_SIZES.value),
-      initial_log_std=_INITIAL_LOG_STD.value)
+      initial_log_std=_INITIAL_LOG_STD.value, privileged_value=_PRIVILEGED_VALUE.value)
 
 
 def main(argv):
@@ -113,7 +114,8 @@ def main(argv):
   # 2. Check the task and its options here, before any worker starts.
   from dmgait import suite  # pylint: disable=g-import-not-at-top
   task_kwargs = dict(init=settings['init'], observations=tuple(settings['observations']),
-                     drop_penalty=settings['drop_penalty'])
+                     drop_penalty=settings['drop_penalty'],
+                     log_observables=config.privileged_value)
   try:
     probe = suite.load('hand', settings['task'], task_kwargs=task_kwargs)  # No reset.
   except ValueError as e:
@@ -123,8 +125,9 @@ def main(argv):
   from agents.ppo import networks as networks_module  # pylint: disable=g-import-not-at-top
   from acme import specs  # pylint: disable=g-import-not-at-top
   spec = specs.make_environment_spec(probe)
-  observation_keys = collection.observation_keys(probe)
-  observation_size = sum(int(np.prod(spec.observations[k].shape)) for k in observation_keys)
+  size = lambda keys: sum(int(np.prod(spec.observations[k].shape)) for k in keys)
+  policy_size = size(collection.observation_keys(probe))
+  observation_size = policy_size + size(collection.privileged_keys(probe, config))
   action_size = spec.actions.shape[0]
   probe.close()
   batch_size = settings['num_workers'] * config.unroll_length
@@ -145,7 +148,7 @@ def main(argv):
 
   # 4. The learner, fed by the workers one iteration at a time.
   networks = networks_module.make_networks(
-      action_size, config.hidden_sizes, config.initial_log_std)
+      action_size, config.hidden_sizes, config.initial_log_std, policy_size)
   progress = dict(iteration=0, env_steps=0, wall_time_s=0.0)
   if saved:
     progress = {k: saved[k] for k in progress}

@@ -119,6 +119,24 @@ def test_numpy_policy_matches_the_haiku_networks():
         float(policy.log_prob(action)), rel=1e-4)
 
 
+def test_a_privileged_value_sees_what_the_policy_does_not():
+  nets = networks.make_networks(15, (32, 32), -1.0, policy_input_size=20)
+  params = nets.init(jax.random.PRNGKey(3), np.zeros(28))
+  params = jax.tree.map(lambda p: p + 0.1 * np.random.RandomState(4).normal(size=p.shape),
+                        params)
+  fast = networks.NumpyPolicy(params)
+  assert fast.input_size == 20
+  observation = np.random.RandomState(0).normal(size=28)
+  changed = observation.copy()
+  changed[20:] += 1.0  # Only the privileged entries.
+  (policy, value), (policy_changed, value_changed) = (
+      nets.apply(params, observation), nets.apply(params, changed))
+  np.testing.assert_array_equal(policy.loc, policy_changed.loc)
+  assert float(value) != pytest.approx(float(value_changed), abs=1e-4)
+  np.testing.assert_allclose(fast.mean(observation), policy.loc, rtol=1e-4, atol=1e-5)
+  assert fast.value(changed) == pytest.approx(float(value_changed), rel=1e-4, abs=1e-5)
+
+
 def test_value_normalisation_learns_standardised_returns():
   config = config_module.PPOConfig(num_minibatches=1, num_epochs=2, hidden_sizes=(16,),
                                    normalize_values=True)

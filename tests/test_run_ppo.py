@@ -72,6 +72,17 @@ def test_evaluate_prints_physical_metrics_as_json(tmp_path):
   assert sum(report['contacts_histogram']) == pytest.approx(1.0, abs=1e-3)
 
 
+def test_a_run_with_a_privileged_value_trains_and_evaluates(tmp_path):
+  run_dir = tmp_path / 'run'
+  result = run('run_ppo.py', '--num_steps', '512', '--num_workers', '1', '--run_dir',
+               str(run_dir), '--privileged_value', *TINY)
+  assert result.returncode == 0, result.stderr[-3000:]
+  assert json.loads((run_dir / 'config.json').read_text())['ppo']['privileged_value']
+  result = run('evaluate.py', '--run', str(run_dir), '--episodes', '1', '--json')
+  assert result.returncode == 0, result.stderr[-3000:]
+  assert 'rotation_rad_median' in json.loads(result.stdout.strip().splitlines()[-1])
+
+
 def _one_line_error(result, *fragments):
   assert result.returncode != 0
   assert 'Traceback' not in result.stderr

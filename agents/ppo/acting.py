@@ -82,3 +82,5 @@ class PPOActor(core.Actor):
     params, self._statistics, self._return_statistics = self._source.get_variables(
         ['params', 'observation_statistics', 'return_statistics'])
     self._policy = networks.NumpyPolicy(params)
+    if self._deterministic:  # Acting alone needs only the policy's inputs.
+      self._statistics = self._statistics.head(self._policy.input_size)

@@ -64,6 +64,13 @@ def observation_keys(environment):
   return tuple(sorted(k for k in environment.observation_spec() if k.startswith('hand/')))
 
 
+def privileged_keys(environment, config):
+  """The value's extra inputs: with `privileged_value`, all else the task observes."""
+  if not config.privileged_value:
+    return ()
+  return tuple(sorted(k for k in environment.observation_spec() if not k.startswith('hand/')))
+
+
 class Worker:
   """An environment, a PPO actor and the Acme loop between them."""
 
@@ -73,7 +80,7 @@ class Worker:
     self._env = metrics.PhysicalMetrics(
         suite.load('hand', task, task_kwargs=dict(task_kwargs, random=seed)))
     self._budget = StepBudget(self._env)
-    keys = observation_keys(self._env)
+    keys = observation_keys(self._env) + privileged_keys(self._env, config)
     action_size = self._env.action_spec().shape[0]
     self._variables = _Variables()
     self._actor = acting.PPOActor(config, keys, action_size, self._variables, seed)

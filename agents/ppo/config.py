@@ -25,6 +25,9 @@ class PPOConfig:
     hidden_sizes: widths of the policy's and the value's MLP layers.
     initial_log_std: the policy's initial log standard deviation.
     observation_clip: normalised observations are clipped to +-this.
+    privileged_value: the value MLP also sees what only a simulation knows (the
+      object's pose and velocities, the reward's inputs), as MuJoCo Playground's
+      in-hand tasks give their critics; the policy's inputs are unchanged.
   """
   unroll_length: int = 2048
   num_epochs: int = 4
@@ -41,3 +44,4 @@ class PPOConfig:
   hidden_sizes: tuple = (256, 256)
   initial_log_std: float = -1.0
   observation_clip: float = 10.0
+  privileged_value: bool = False

@@ -16,12 +16,17 @@ class PPONetworks:
   apply: Callable  # (params, observation) -> (distrax distribution, value)
 
 
-def make_networks(action_size, hidden_sizes, initial_log_std):
-  """Separate policy and value MLPs; the policy's log std is state-independent."""
+def make_networks(action_size, hidden_sizes, initial_log_std, policy_input_size=None):
+  """Separate policy and value MLPs; the policy's log std is state-independent.
+
+  The policy reads the first `policy_input_size` observation entries (all when
+  None); the value reads all of them, privileged ones included.
+  """
 
   def forward(observation):
     torso = hk.nets.MLP(list(hidden_sizes), activation=jax.nn.elu,
-                        activate_final=True, name='policy_torso')(observation)
+                        activate_final=True, name='policy_torso')(
+                            observation[..., :policy_input_size])
     # A near-zero initial mean: the untrained policy holds the grasp and
     # explores around it, instead of drifting every joint one way.
     mean = hk.Linear(action_size, w_init=hk.initializers.VarianceScaling(1e-4),
@@ -67,13 +72,15 @@ class NumpyPolicy:
                      key=lambda k: int(k.rsplit('_', 1)[1]))
       return [layer(name) for name in names]
     self._torso = layers('policy_torso')
+    self.input_size = self._torso[0][0].shape[0]  # The policy's observation entries.
     self._head = layer('policy_head')
     self._value = layers('value')
     self.std = np.exp(np.asarray(params['~']['log_std'], np.float64))
     self._log_normalizer = -np.log(self.std).sum() - 0.5 * len(self.std) * np.log(2 * np.pi)
 
   def mean(self, observation):
-    return _mlp([self._head], _mlp(self._torso, observation, activate_final=True))
+    return _mlp([self._head], _mlp(self._torso, observation[:self.input_size],
+                                   activate_final=True))
 
   def value(self, observation):
     return float(_mlp(self._value, observation)[0])

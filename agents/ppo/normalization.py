@@ -40,5 +40,9 @@ class RunningStatistics(NamedTuple):
         mean=self.mean + delta * count / total,
         m2=self.m2 + m2 + delta ** 2 * self.count * count / total)
 
+  def head(self, size):
+    """The statistics of the first `size` entries."""
+    return RunningStatistics(self.count, self.mean[:size], self.m2[:size])
+
   def normalize(self, x, clip):
     return np.clip((x - self.mean) / self.std, -clip, clip)
