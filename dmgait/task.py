@@ -92,6 +92,7 @@ class Gait(composer.Task):
       raise ValueError('perturbation_force must be >= 0 and perturbation_rate > 0, '
                        f'got {perturbation_force} and {perturbation_rate}.')
     self._axis = unit_axis(axis)
+    self._axis_components = tuple(self._axis.tolist())
     self._hand = hand
     self._object = obj
     self._initializer = initializer
@@ -209,7 +210,7 @@ class Gait(composer.Task):
     """Computes the reward's inputs and the reward once per control step."""
     self._state = state
     wx, wy, wz = state.angular_velocity.tolist()
-    kx, ky, kz = self._axis.tolist()
+    kx, ky, kz = self._axis_components
     self._spin = wx * kx + wy * ky + wz * kz
     speed = math.sqrt(wx * wx + wy * wy + wz * wz)
     self._axis_angle = (math.acos(min(1.0, max(-1.0, self._spin / speed)))

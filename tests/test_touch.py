@@ -122,3 +122,36 @@ def test_position_noise_reaches_the_normal(make_env):
   angles = np.arccos(np.clip(np.array(normals) @ [0, 0, 1.0], -1, 1))
   assert np.mean(angles) > 0.1, 'position noise should tilt the derived normal'
   np.testing.assert_allclose(np.linalg.norm(normals, axis=1), 1.0)
+
+
+def test_several_contacts_are_summed_and_force_weighted(make_env):
+  """Against MuJoCo's contact list: normal forces summed, positions force-weighted."""
+  env = make_env('gait_cube_z')
+  timestep, checked = env.reset(), 0
+  physics, touch = env.physics, env.task.hand.touch
+  tips = [physics.bind(tip).element_id for tip in env.task.hand.fingertips]
+  rng = np.random.RandomState(0)
+  for _ in range(600):
+    timestep = env.step(rng.uniform(-1.0, 1.0, 15))
+    if timestep.last():
+      timestep = env.reset()
+      continue
+    physics.forward()  # Contacts and sensors of the current state alike.
+    touch.update(physics, None)
+    for finger, tip in enumerate(tips):
+      contacts = [j for j in range(physics.data.ncon) if tip in physics.data.contact.geom[j]]
+      if not 2 <= len(contacts) <= 3:
+        continue
+      wrench = np.zeros(6)
+      forces, positions = [], []
+      for j in contacts:
+        mujoco.mj_contactForce(physics.model.ptr, physics.data.ptr, j, wrench)
+        forces.append(wrench[0])
+        positions.append(physics.data.contact.pos[j])
+      forces = np.array(forces)
+      assert touch.forces[finger] == pytest.approx(forces.sum(), rel=1e-9, abs=1e-12)
+      if forces.sum() > 1e-6:  # The hand frame is the world.
+        np.testing.assert_allclose(touch.positions[finger],
+                                   forces @ np.array(positions) / forces.sum(), atol=1e-9)
+      checked += 1
+  assert checked >= 5
