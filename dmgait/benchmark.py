@@ -25,18 +25,19 @@ _TASK = flags.DEFINE_string('task', 'gait_cube_z', 'Task of the hand domain.')
 _STEPS = flags.DEFINE_integer('steps', 2000, 'Control steps to time per environment.')
 _RESETS = flags.DEFINE_integer('resets', 200, 'Resets to time.')
 _SEED = flags.DEFINE_integer('seed', 0, 'Seed of the episodes and the actions.')
+_BLOCK = 50  # Steps per block of the median ratio.
 
 
 def time_steps(env, steps, seed):
-  """Returns (seconds in env.step, seconds in the same raw mj_step calls)."""
+  """Returns per-step seconds in env.step and in the same raw mj_step calls."""
   rng = np.random.RandomState(seed)
   spec = env.action_spec()
   substeps = round(env.control_timestep() / env.physics.timestep())
-  env_seconds = raw_seconds = 0.0
+  env_seconds, raw_seconds = np.zeros(steps), np.zeros(steps)
   timestep = env.reset()
   model = env.physics.model.ptr
   scratch = mujoco.MjData(model)
-  for _ in range(steps):
+  for i in range(steps):
     if timestep.last():
       timestep = env.reset()
     data = env.physics.data.ptr
@@ -44,13 +45,25 @@ def time_steps(env, steps, seed):
     action = rng.uniform(spec.minimum, spec.maximum, spec.shape)
     start = time.perf_counter()
     timestep = env.step(action)
-    env_seconds += time.perf_counter() - start
+    env_seconds[i] = time.perf_counter() - start
     scratch.ctrl[:] = data.ctrl
     start = time.perf_counter()
     for _ in range(substeps):
       mujoco.mj_step(model, scratch)
-    raw_seconds += time.perf_counter() - start
+    raw_seconds[i] = time.perf_counter() - start
   return env_seconds, raw_seconds
+
+
+def ratios(env_seconds, raw_seconds, block=_BLOCK):
+  """The ratio of the totals, and its median over blocks of `block` steps.
+
+  Other processes on the machine slow some blocks far more than others; the
+  median is the overhead of a typical stretch of steps.
+  """
+  blocks = len(env_seconds) // block
+  per_block = (env_seconds[:blocks * block].reshape(blocks, block).sum(1)
+               / raw_seconds[:blocks * block].reshape(blocks, block).sum(1))
+  return env_seconds.sum() / raw_seconds.sum(), float(np.median(per_block))
 
 
 def main(argv):
@@ -65,9 +78,10 @@ def main(argv):
   for name, environment in (('dmgait Environment', env),
                             ('composer.Environment', stock)):
     env_s, raw_s = time_steps(environment, _STEPS.value, _SEED.value)
-    print(f'  {name:21s} {_STEPS.value / env_s:7.0f} control steps/s   '
-          f'env.step / raw mj_step = {env_s / raw_s:.3f}   '
-          f'(raw: {_STEPS.value * substeps / raw_s:.0f} mj_step/s)')
+    total, median = ratios(env_s, raw_s)
+    print(f'  {name:21s} {_STEPS.value / env_s.sum():7.0f} control steps/s   '
+          f'env.step / raw mj_step = {total:.3f} (median of {_BLOCK}-step blocks '
+          f'{median:.3f})   (raw: {_STEPS.value * substeps / raw_s.sum():.0f} mj_step/s)')
   start = time.perf_counter()
   for _ in range(_RESETS.value):
     env.reset()

@@ -174,7 +174,7 @@ class Gait(composer.Task):
     # Observables are evaluated once at compile time, before any state is read.
     self._set_state(grasp.GraspState.empty(len(self._hand.fingertips)))
     ctrlrange = physics.bind(self._hand.actuators).ctrlrange
-    self._ctrl_low, self._ctrl_high = ctrlrange[:, 0].copy(), ctrlrange[:, 1].copy()
+    self._ctrl_low, self._ctrl_high = ctrlrange[:, 0].tolist(), ctrlrange[:, 1].tolist()
     self._initializer.after_compile(physics, self._monitor)
 
   def initialize_episode(self, physics, random_state):
@@ -184,15 +184,19 @@ class Gait(composer.Task):
 
   def before_step(self, physics, action, random_state):
     action = np.asarray(action, dtype=np.float64)
-    if action.shape != self._ctrl_low.shape:
+    if action.shape != (len(self._ctrl_low),):
       raise ValueError(f'Action has shape {action.shape}; expected '
-                       f'{self._ctrl_low.shape}, one set-point change per joint.')
-    if not np.isfinite(action).all():
-      raise ValueError(f'Action must be finite; got {action}.')
-    setpoints = self._hand.joint_setpoints(physics)
-    setpoints += self._action_scale * action.clip(-1.0, 1.0)
-    self._hand.set_joint_setpoints(
-        physics, setpoints.clip(self._ctrl_low, self._ctrl_high))
+                       f'({len(self._ctrl_low)},), one set-point change per joint.')
+    # Fifteen numbers: Python floats cost less than numpy calls here, right
+    # after the physics, when numpy's machinery is out of the caches.
+    setpoints = []
+    for a, q, low, high in zip(action.tolist(), self._hand.joint_setpoints(physics).tolist(),
+                               self._ctrl_low, self._ctrl_high):
+      if not math.isfinite(a):
+        raise ValueError(f'Action must be finite; got {action}.')
+      q += self._action_scale * (-1.0 if a < -1.0 else 1.0 if a > 1.0 else a)
+      setpoints.append(low if q < low else high if q > high else q)
+    self._hand.set_joint_setpoints(physics, setpoints)
     if self._perturbation_force and physics.time() >= self._next_perturbation:
       direction = random_state.normal(size=3)
       direction /= np.linalg.norm(direction)

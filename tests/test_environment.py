@@ -1,9 +1,14 @@
 """The batched control step: the same physics as 25 `mj_step` calls, sensors read at the last."""
 
+import os
+import subprocess
+import sys
+
 import mujoco
 import numpy as np
 import pytest
 
+from dmgait import benchmark
 from dmgait import task as task_module
 
 SUBSTEPS = round(task_module.CONTROL_TIMESTEP / task_module.PHYSICS_TIMESTEP)
@@ -63,3 +68,16 @@ def test_buffered_observables_keep_composers_updater(make_env):
   assert first.shape == second.shape == (3, 15)
   np.testing.assert_array_equal(second[-1], env.task.hand.joint_positions(env.physics))
   np.testing.assert_array_equal(second[0], first[-1])
+
+
+def test_the_benchmark_command_runs_and_its_median_ignores_a_burst():
+  env_seconds, raw_seconds = np.full(200, 2e-3), np.full(200, 1e-3)
+  env_seconds[:50] *= 10.0  # One block slowed by another process.
+  total, median = benchmark.ratios(env_seconds, raw_seconds, block=50)
+  assert total == pytest.approx(1.3 / 0.2) and median == pytest.approx(2.0)
+  result = subprocess.run(
+      [sys.executable, '-m', 'dmgait.benchmark', '--task', 'gait_sphere_z', '--steps', '100',
+       '--resets', '5'], capture_output=True, text=True,
+      env=dict(os.environ, PYTHONWARNINGS='ignore'))
+  assert result.returncode == 0, result.stderr[-2000:]
+  assert result.stdout.count('env.step / raw mj_step') == 2

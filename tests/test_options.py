@@ -62,6 +62,10 @@ def test_action_moves_setpoints_by_the_scale_within_joint_ranges(env):
   expected = np.zeros(15)
   expected[1], expected[4] = task_module.ACTION_SCALE, -0.5 * task_module.ACTION_SCALE
   np.testing.assert_allclose(change, expected, atol=1e-12)
+  before = hand.joint_setpoints(env.physics).copy()
+  env.step(np.r_[np.zeros(4), -7.0, np.zeros(10)])  # Beyond -1: clipped to -1.
+  change = hand.joint_setpoints(env.physics) - before
+  assert change[4] == pytest.approx(-task_module.ACTION_SCALE, abs=1e-12)
   for _ in range(100):
     env.step(np.ones(15))
     if env.task.grasp_state.dropped:
