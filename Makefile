@@ -3,7 +3,7 @@ VENV := .venv
 PYTHON := $(VENV)/bin/python
 export MUJOCO_GL ?= osmesa
 
-.PHONY: train render test benchmark grasp-report
+.PHONY: train render test benchmark grasp-report scripted-gait
 
 $(VENV)/.installed: setup.cfg constraints.txt
 	dpkg -s libosmesa6 >/dev/null 2>&1 || \
@@ -30,3 +30,6 @@ benchmark: $(VENV)/.installed
 
 grasp-report: $(VENV)/.installed
 	$(PYTHON) -m dmgait.grasp_report
+
+scripted-gait: $(VENV)/.installed
+	$(PYTHON) -m dmgait.scripted_gait --task gait_sphere_z
