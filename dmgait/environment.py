@@ -48,7 +48,6 @@ class _Updater(observation.Updater):
 
   def update(self):
     if self._direct:
-      self._step_counter += 1
       self._stepped = True
     else:
       super().update()

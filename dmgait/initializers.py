@@ -23,6 +23,13 @@ _OBJECT_GROUP = np.array([0, 0, 1, 0, 0, 0], np.uint8)
 _RAY_NUDGES = np.concatenate([np.zeros((1, 3)), 1e-6 * np.eye(3)])
 
 
+def directions(azimuth, height=0.0):
+  """Unit vectors of the hand frame at each `azimuth` (rad about z), rising `height` per unit out."""
+  vectors = np.stack([np.cos(azimuth), np.sin(azimuth),
+                      np.broadcast_to(height, np.shape(azimuth))], axis=1)
+  return vectors / np.linalg.norm(vectors, axis=1, keepdims=True)
+
+
 def _axis_angle_quat(axis, angle):
   quat = np.zeros(4)
   mujoco.mju_axisAngle2Quat(quat, np.asarray(axis, float), angle)
@@ -268,11 +275,10 @@ class StableGraspSampler(_SettledGrasps):
     count = len(self._hand.fingertips)
     azimuth = self._hand.finger_azimuths + rng.uniform(-0.5, 0.5, count) * s['sector']
     height = rng.uniform(-1.0, 1.0, count) * s['height_spread']
-    directions = np.stack([np.cos(azimuth), np.sin(azimuth), height], axis=1)
-    directions /= np.linalg.norm(directions, axis=1, keepdims=True)
+    outward = directions(azimuth, height)
     reach = rng.uniform(*s['annulus'], count) * self.touching_distances(
-        physics, position, quaternion, directions)
-    return position, quaternion, position + reach[:, None] * directions
+        physics, position, quaternion, outward)
+    return position, quaternion, position + reach[:, None] * outward
 
 
 class FixedGrasp(_SettledGrasps):
@@ -291,11 +297,10 @@ class FixedGrasp(_SettledGrasps):
     del key  # One grasp, built in well under a second: no need for a file.
     position = np.array(grasp.GRASP_CENTRE)
     quaternion = np.array([1.0, 0.0, 0.0, 0.0])
-    azimuth = self._hand.finger_azimuths
-    directions = np.stack([np.cos(azimuth), np.sin(azimuth), 0 * azimuth], axis=1)
+    outward = directions(self._hand.finger_azimuths)
     reach = (1.0 - self._press) * self.touching_distances(
-        physics, position, quaternion, directions)
-    targets = position + reach[:, None] * directions
+        physics, position, quaternion, outward)
+    targets = position + reach[:, None] * outward
     state = self.settle(physics, position, quaternion, targets)
     if state.num_contacts < len(self._hand.fingertips) or state.dropped:
       raise RuntimeError(f'The fixed grasp of the {self._object.shape} settled with '

@@ -16,6 +16,7 @@ from absl import flags
 import numpy as np
 
 from dmgait import grasp
+from dmgait import initializers
 from dmgait import inverse_kinematics
 from dmgait import metrics
 from dmgait import suite
@@ -63,12 +64,12 @@ class ScriptedGait:
     centre = np.array(grasp.GRASP_CENTRE)
     azimuth = np.array(hand.finger_azimuths, float)
     touching = task.initializer.touching_distances(
-        physics, centre, np.array([1.0, 0.0, 0.0, 0.0]), _radial(azimuth))
+        physics, centre, np.array([1.0, 0.0, 0.0, 0.0]), initializers.directions(azimuth))
     pressed, lifted = (1.0 - self._press) * touching, touching + self._lift
     radius = pressed.copy()
 
     def drive(steps):
-      targets = centre + radius[:, None] * _radial(azimuth)
+      targets = centre + radius[:, None] * initializers.directions(azimuth)
       joints = ik.solve(frame_pos + targets @ frame_rot.T)
       for _ in range(steps):
         yield np.clip((joints - hand.joint_setpoints(physics)) / task.action_scale,
@@ -86,10 +87,6 @@ class ScriptedGait:
         yield from drive(6)
         radius[group] = pressed[group]
         yield from drive(5)
-
-
-def _radial(azimuth):
-  return np.stack([np.cos(azimuth), np.sin(azimuth), np.zeros_like(azimuth)], axis=1)
 
 
 def main(argv):

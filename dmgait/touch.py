@@ -80,25 +80,20 @@ class FingertipTouch:
       first = i * slots * _SLOT
       if not readings[first]:
         continue  # Touches nothing: zeros.
-      if slots == 1 or not readings[first + _SLOT]:  # One contact: its reading.
-        force = readings[first + 1]
-        x, y, z = (readings[first + 4] - ox, readings[first + 5] - oy,
-                   readings[first + 6] - oz)
-      else:  # Several: force-weighted mean position, summed force.
-        force = weight = x = y = z = 0.0
-        for slot in range(first, first + slots * _SLOT, _SLOT):
-          if not readings[slot]:
-            break  # Slots fill in order.
-          normal_force = readings[slot + 1]
-          # The tiny weight makes the mean plain while the forces are still zero.
-          w = normal_force + 1e-12
-          force += normal_force
-          weight += w
-          x += w * readings[slot + 4]
-          y += w * readings[slot + 5]
-          z += w * readings[slot + 6]
-        x, y, z = x / weight - ox, y / weight - oy, z / weight - oz
-      # Into the hand frame.
+      force = weight = x = y = z = 0.0
+      for slot in range(first, first + slots * _SLOT, _SLOT):
+        if not readings[slot]:
+          break  # Slots fill in order.
+        normal_force = readings[slot + 1]
+        # The tiny weight makes the mean plain while the forces are still zero.
+        w = normal_force + 1e-12
+        force += normal_force
+        weight += w
+        x += w * readings[slot + 4]
+        y += w * readings[slot + 5]
+        z += w * readings[slot + 6]
+      # Force-weighted mean in the world, then into the hand frame.
+      x, y, z = x / weight - ox, y / weight - oy, z / weight - oz
       cx = x * r00 + y * r10 + z * r20
       cy = x * r01 + y * r11 + z * r21
       cz = x * r02 + y * r12 + z * r22
