@@ -29,6 +29,7 @@ _TASK = flags.DEFINE_string('task', None, 'Evaluate on another task (object or a
 _EPISODES = flags.DEFINE_integer('episodes', 20, 'Episodes to run.')
 _SEED = flags.DEFINE_integer('seed', 1000, 'Seed of the evaluation episodes.')
 _INIT = flags.DEFINE_enum('init', None, ['sgs', 'fixed'], 'Initial states; default the run\'s.')
+_SGS_SECTOR = flags.DEFINE_float('sgs_sector', None, 'Width (degrees) of each finger\'s SGS sector; default the run\'s.')
 _NOISE = flags.DEFINE_list('noise', [], 'Observation noise, e.g. q=0.05,c=0.005,t_n=0.25.')
 _PERTURBATION_FORCE = flags.DEFINE_float('perturbation_force', 0.0, 'Random force on the object (N).')
 _PERTURBATION_RATE = flags.DEFINE_float('perturbation_rate', 10.0, 'How often the force is redrawn (Hz).')
@@ -68,9 +69,10 @@ def main(argv):
   from dmgait import task as task_module  # pylint: disable=g-import-not-at-top
   from agents.ppo import collection  # pylint: disable=g-import-not-at-top
   task = _TASK.value or settings['task']
-  task_kwargs = dict(
-      init=_INIT.value or settings['init'], observations=tuple(settings['observations']),
-      drop_penalty=settings.get('drop_penalty', 0.0), noise=parse_noise(_NOISE.value),
+  if _SGS_SECTOR.value is not None:
+    settings = dict(settings, sgs_sector_deg=_SGS_SECTOR.value)
+  task_kwargs = loading.task_kwargs(
+      settings, _INIT.value, noise=parse_noise(_NOISE.value),
       perturbation_force=_PERTURBATION_FORCE.value,
       perturbation_rate=_PERTURBATION_RATE.value, random=_SEED.value)
   try:

@@ -40,6 +40,12 @@ _SEED = flags.DEFINE_integer('seed', 0, 'Seed of the networks, the workers and t
 _INIT = flags.DEFINE_enum('init', 'sgs', ['sgs', 'fixed'], 'Initial states: Stable Grasp Sampling or the fixed grasp.')
 _OBSERVATIONS = flags.DEFINE_list('observations', ['q', 'q_d', 'c', 't_n', 'n_hat'],
                                   'Observation components the policy sees (the paper\'s ablations).')
+_SGS_SECTOR = flags.DEFINE_float('sgs_sector', 40.0, 'Width (degrees) of each finger\'s sector of the SGS annulus; 72 splits the whole annulus among the five fingers.')
+_GAIT_FRACTION = flags.DEFINE_float('gait_fraction', 0.0, 'Share of training episodes that start mid-gait, from states of the scripted gait, instead of SGS (an exploration aid outside the paper; evaluation always starts from SGS).')
+_CLONE_EPISODES = flags.DEFINE_integer('clone_episodes', 0, 'Episodes of the scripted gait whose actions the policy imitates before PPO starts (0: none; a warm start outside the paper, see agents/ppo/cloning.py).')
+_CLONE_EPOCHS = flags.DEFINE_integer('clone_epochs', 20, 'Passes of behaviour cloning over those episodes.')
+_CLONE_LEARNING_RATE = flags.DEFINE_float('clone_learning_rate', 1e-3, 'Adam step size of behaviour cloning.')
+_CLONE_ACTION_NOISE = flags.DEFINE_float('clone_action_noise', 0.1, 'Std of the noise on the scripted gait\'s actions while it is recorded.')
 _DROP_PENALTY = flags.DEFINE_float('drop_penalty', 50.0, 'Reward lost on the step that drops the object (0: the paper\'s eq. 2 alone; see README).')
 _RUN_DIR = flags.DEFINE_string('run_dir', None, 'Where the run lives; default runs/<task>.')
 _RESUME = flags.DEFINE_bool('resume', False, 'Continue the run in --run_dir from its last checkpoint.')
@@ -62,6 +68,8 @@ _NORMALIZE_VALUES = flags.DEFINE_bool('normalize_values', _DEFAULTS.normalize_va
 _HIDDEN_SIZES = flags.DEFINE_list('hidden_sizes', [str(h) for h in _DEFAULTS.hidden_sizes], 'MLP widths.')
 _INITIAL_LOG_STD = flags.DEFINE_float('initial_log_std', _DEFAULTS.initial_log_std, 'Initial policy log std.')
 _PRIVILEGED_VALUE = flags.DEFINE_bool('privileged_value', _DEFAULTS.privileged_value, 'The value also sees the object\'s state (simulation only); the policy does not.')
+_UPDATE_OBSERVATION_STATISTICS = flags.DEFINE_bool('update_observation_statistics', _DEFAULTS.update_observation_statistics, 'PPO\'s batches keep updating the observation normaliser (turn off for an imitated policy).')
+_VALUE_WARMUP_ITERATIONS = flags.DEFINE_integer('value_warmup_iterations', _DEFAULTS.value_warmup_iterations, 'First iterations that train the value alone (for a warm-started policy).')
 
 
 def fail(message):
@@ -79,7 +87,9 @@ def flag_config():
       entropy_cost=_ENTROPY_COST.value, value_cost=_VALUE_COST.value,
       normalize_values=_NORMALIZE_VALUES.value,
       hidden_sizes=tuple(int(h) for h in _HIDDEN_SIZES.value),
-      initial_log_std=_INITIAL_LOG_STD.value, privileged_value=_PRIVILEGED_VALUE.value)
+      initial_log_std=_INITIAL_LOG_STD.value, privileged_value=_PRIVILEGED_VALUE.value,
+      update_observation_statistics=_UPDATE_OBSERVATION_STATISTICS.value,
+      value_warmup_iterations=_VALUE_WARMUP_ITERATIONS.value)
 
 
 def main(argv):
@@ -106,16 +116,21 @@ def main(argv):
       fail(f'{run_dir} already holds a run; pass --resume or another --run_dir')
     config = flag_config()
     settings = dict(task=_TASK.value, init=_INIT.value, seed=_SEED.value,
-                    drop_penalty=_DROP_PENALTY.value,
+                    drop_penalty=_DROP_PENALTY.value, sgs_sector_deg=_SGS_SECTOR.value,
+                    gait_fraction=_GAIT_FRACTION.value,
+                    clone=dict(episodes=_CLONE_EPISODES.value, epochs=_CLONE_EPOCHS.value,
+                               learning_rate=_CLONE_LEARNING_RATE.value,
+                               action_noise=_CLONE_ACTION_NOISE.value),
                     observations=list(_OBSERVATIONS.value), num_steps=_NUM_STEPS.value,
                     num_workers=_NUM_WORKERS.value, ppo=dataclasses.asdict(config))
     saved = None
 
   # 2. Check the task and its options here, before any worker starts.
   from dmgait import suite  # pylint: disable=g-import-not-at-top
-  task_kwargs = dict(init=settings['init'], observations=tuple(settings['observations']),
-                     drop_penalty=settings['drop_penalty'],
-                     log_observables=config.privileged_value)
+  from agents.ppo import loading  # pylint: disable=g-import-not-at-top
+  task_kwargs = loading.task_kwargs(settings, log_observables=config.privileged_value)
+  if settings.get('gait_fraction'):
+    task_kwargs['gait_fraction'] = settings['gait_fraction']
   try:
     probe = suite.load('hand', settings['task'], task_kwargs=task_kwargs)  # No reset.
   except ValueError as e:
@@ -171,6 +186,21 @@ def main(argv):
                                 settings['seed'], iterator=batches())
   if saved:
     learner.restore(saved['learner'])
+  elif settings.get('clone', {}).get('episodes'):
+    from agents.ppo import cloning  # pylint: disable=g-import-not-at-top
+    clone = settings['clone']
+    try:
+      demonstrations = cloning.scripted_gait_demonstrations(
+          settings['task'], loading.task_kwargs(
+              settings, 'fixed', log_observables=config.privileged_value),
+          config, clone['episodes'], clone['action_noise'],
+          settings['seed'])
+    except ValueError as e:
+      fail(f'cannot imitate the scripted gait: {e}')
+    loss = learner.imitate(*demonstrations, num_epochs=clone['epochs'],
+                           learning_rate=clone['learning_rate'])
+    print(f'Imitated {len(demonstrations[0]):,} steps of the scripted gait: '
+          f'mean squared action error {loss:.4f}', file=sys.stderr)
   logger = run_logs.MetricsCSV(run_dir / 'metrics.csv',
                                resume_iteration=progress['iteration'] if saved else None)
 

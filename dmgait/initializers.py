@@ -306,3 +306,75 @@ class FixedGrasp(_SettledGrasps):
       raise RuntimeError(f'The fixed grasp of the {self._object.shape} settled with '
                          f'{state.num_contacts} fingertips on it; expected all.')
     return _stack([_snapshot(physics, state)], attempts=1)
+
+
+# The objects the scripted gait turns without dropping them.
+ROUND_SHAPES = ('sphere', 'cylinder')
+
+
+class GaitStates(_SettledGrasps):
+  """States along the scripted finger gait (`dmgait.scripted_gait`).
+
+  Not part of the paper's method: a reset distribution that puts the policy
+  mid-gait (fingertips at every point of their strokes, some lifted and moving
+  back), the way demonstration-state resets help exploration, without showing
+  it any action. The states come from a few episodes of the scripted gait from
+  the fixed grasp, each with Gaussian noise on its actions, kept while at least
+  three fingertips hold the object. Round objects about z only, as the gait.
+  """
+
+  def __init__(self, hand, obj, axis, episodes=4, action_noise=0.1, seed=0):
+    super().__init__(hand, obj, axis, settle_time=0.0)
+    if obj.shape not in ROUND_SHAPES or not np.allclose(self._axis, (0.0, 0.0, 1.0)):
+      raise ValueError(f'States of the scripted gait exist for the {", ".join(ROUND_SHAPES)} '
+                       f'about z only; got the {obj.shape} about {self._axis}.')
+    self._episodes = int(episodes)
+    self._action_noise = float(action_noise)
+    self._seed = int(seed)
+
+  def _make_bank(self, physics, key):
+    del key  # A few seconds to build: no need for a file.
+    # The gait drives a fixed-grasp environment of the same model.
+    from dmgait import scripted_gait  # pylint: disable=g-import-not-at-top
+    from dmgait.suite import hand as hand_domain  # pylint: disable=g-import-not-at-top
+    env = hand_domain.gait(self._object.shape, self._axis, init='fixed')
+    gait = scripted_gait.ScriptedGait(env)  # Checks the axis.
+    rng = np.random.RandomState(self._seed)
+    rows = []
+    for _ in range(self._episodes):
+      timestep = env.reset()
+      if env.physics.model.nq != physics.model.nq:
+        raise RuntimeError('The scripted gait ran on another model.')
+      while not timestep.last():
+        action = gait(timestep) + rng.normal(0.0, self._action_noise, 15)
+        timestep = env.step(np.clip(action, -1.0, 1.0))
+        state = env.task.grasp_state
+        if state.num_contacts >= 3 and not state.dropped:
+          rows.append(_snapshot(env.physics, state))
+    env.close()
+    if not rows:
+      raise RuntimeError(f'The scripted gait never held the {self._object.shape}.')
+    return _stack(rows, attempts=len(rows))
+
+
+class Mixture(composer.Initializer):
+  """Draws each episode's initializer at random, with the given probabilities."""
+
+  def __init__(self, initializers, probabilities):
+    if len(initializers) != len(probabilities) or not np.isclose(sum(probabilities), 1):
+      raise ValueError(f'Need one probability per initializer, summing to 1; got '
+                       f'{probabilities} for {len(initializers)}.')
+    self._initializers = tuple(initializers)
+    self._probabilities = np.asarray(probabilities, float)
+
+  @property
+  def initializers(self):
+    return self._initializers
+
+  def after_compile(self, physics, monitor):
+    for initializer in self._initializers:
+      initializer.after_compile(physics, monitor)
+
+  def __call__(self, physics, random_state):
+    index = random_state.choice(len(self._initializers), p=self._probabilities)
+    self._initializers[index](physics, random_state)

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from dmgait import grasp_bank
+from dmgait import initializers
 from dmgait import suite
 
 
@@ -117,3 +118,68 @@ def test_fixed_grasp_has_all_five_fingertips(make_env):
   second = env.reset()
   np.testing.assert_array_equal(first.observation['hand/joint_positions'],
                                 second.observation['hand/joint_positions'])
+
+
+def _fingertip_azimuths(env, index):
+  """Each banked fingertip's direction (rad about z) from the object's centre, less its finger's."""
+  env.task.initializer.restore(env.physics, index)
+  env.physics.forward()
+  frame = env.physics.bind(env.task.hand.palm_frame)
+  tips = env.physics.bind(env.task.hand.fingertips).xpos
+  centre = env.physics.data.xpos[env.task.object.body_id]
+  local = (tips - centre) @ frame.xmat.reshape(3, 3)
+  offset = np.arctan2(local[:, 1], local[:, 0]) - env.task.hand.finger_azimuths
+  return np.angle(np.exp(1j * offset))
+
+
+@pytest.mark.parametrize('sector_deg', [40, 72])
+def test_fingertips_start_spread_over_their_sectors(make_env, tmp_path, sector_deg):
+  env = make_env('gait_sphere_z', sector=np.deg2rad(sector_deg), bank_size=60,
+                 cache_dir=str(tmp_path))
+  env.reset()
+  offsets = np.abs(np.degrees([_fingertip_azimuths(env, i) for i in range(60)]))
+  # Settling lets a few fingertips slide around the sphere; most stay in sector.
+  spread = np.percentile(offsets, 90)
+  assert 0.7 * sector_deg / 2 < spread < sector_deg / 2 + 4.0
+
+
+def test_gait_states_hold_the_object_mid_gait(make_env):
+  env = make_env('gait_sphere_z', gait_fraction=1.0)
+  env.reset()
+  gait = env.task.initializer.initializers[1]
+  bank = gait.bank
+  assert (bank['contacts'] >= 3).all()
+  assert (bank['contacts'] < 5).any(), 'no state has a fingertip lifted to go back'
+  roll = bank['qpos'][:, np.array(env.physics.bind(env.task.hand.joints).qposadr)[0::3]]
+  # Fingertips at both ends of their strokes, not only where the grasp began.
+  assert np.ptp(roll) > np.deg2rad(20)
+  for index in (0, len(bank['qpos']) // 2, len(bank['qpos']) - 1):
+    gait.restore(env.physics, index)
+    env.task.after_step(env.physics, env.random_state)
+    state = env.task.grasp_state
+    assert state.num_contacts == bank['contacts'][index] and not state.dropped
+
+
+def test_mixture_draws_from_each_initializer_with_its_probability(make_env):
+  env = make_env('gait_sphere_z', gait_fraction=0.5)
+  starts = []
+  for _ in range(40):
+    env.reset()
+    starts.append(env.physics.data.qpos.copy())
+  banks = [i.bank['qpos'] for i in env.task.initializer.initializers]
+  sources = []
+  for qpos in starts:
+    (source,) = [k for k, bank in enumerate(banks)
+                 if np.all(np.isclose(bank, qpos), axis=1).any()]
+    sources.append(source)
+  assert 10 <= sum(sources) <= 30, sources
+  only_sgs = make_env('gait_sphere_z')
+  only_sgs.reset()
+  assert not hasattr(only_sgs.task.initializer, 'initializers')
+
+
+def test_mixture_needs_one_probability_per_initializer_summing_to_one():
+  with pytest.raises(ValueError, match='one probability per initializer, summing to 1'):
+    initializers.Mixture([object(), object()], [0.5, 0.4])
+  with pytest.raises(ValueError, match='one probability per initializer'):
+    initializers.Mixture([object()], [0.5, 0.5])

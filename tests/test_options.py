@@ -28,6 +28,15 @@ from dmgait import task as task_module
      "for init='fixed'"),
     (lambda: suite.load('hand', 'gait_cube_z', task_kwargs={'bank_size': 0}),
      'bank_size must be at least 1'),
+    (lambda: suite.load('hand', 'gait_sphere_z', task_kwargs={'gait_fraction': 1.5}),
+     r'gait_fraction must be in \[0, 1\]'),
+    (lambda: suite.load('hand', 'gait_sphere_z',
+                        task_kwargs={'init': 'fixed', 'gait_fraction': 0.5}),
+     "with init=sgs; got 0.5 with init='fixed'"),
+    (lambda: suite.load('hand', 'gait_cube_z', task_kwargs={'gait_fraction': 0.5}),
+     'sphere, cylinder about z only; got the cube'),
+    (lambda: suite.load('hand', 'gait_sphere_x', task_kwargs={'gait_fraction': 0.5}),
+     'about z only; got the sphere about'),
 ])
 def test_bad_options_say_what_is_allowed(call, message):
   with pytest.raises(ValueError, match=message):

@@ -3,10 +3,14 @@
 import csv
 import json
 import os
+import re
 import subprocess
 import sys
 
+import numpy as np
 import pytest
+
+from agents.ppo import loading
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 TINY = ['--unroll_length', '256', '--num_minibatches', '2', '--noprogress',
@@ -81,6 +85,36 @@ def test_a_run_with_a_privileged_value_trains_and_evaluates(tmp_path):
   result = run('evaluate.py', '--run', str(run_dir), '--episodes', '1', '--json')
   assert result.returncode == 0, result.stderr[-3000:]
   assert 'rotation_rad_median' in json.loads(result.stdout.strip().splitlines()[-1])
+
+
+def test_a_run_with_wide_sectors_and_gait_starts_trains_and_evaluates_from_sgs(tmp_path):
+  run_dir = tmp_path / 'run'
+  result = run('run_ppo.py', '--num_steps', '512', '--num_workers', '1', '--run_dir',
+               str(run_dir), '--sgs_sector', '72', '--gait_fraction', '0.5', *TINY)
+  assert result.returncode == 0, result.stderr[-3000:]
+  settings = json.loads((run_dir / 'config.json').read_text())
+  assert settings['sgs_sector_deg'] == 72 and settings['gait_fraction'] == 0.5
+  # Evaluation starts from the run's SGS, never from the scripted gait's states.
+  assert loading.task_kwargs(settings) == dict(
+      init='sgs', observations=tuple(settings['observations']),
+      drop_penalty=settings['drop_penalty'], sector=pytest.approx(np.deg2rad(72)))
+  assert 'sector' not in loading.task_kwargs(settings, 'fixed')
+  result = run('evaluate.py', '--run', str(run_dir), '--episodes', '1', '--json')
+  assert result.returncode == 0, result.stderr[-3000:]
+
+
+def test_a_run_can_start_from_an_imitation_of_the_scripted_gait(tmp_path):
+  run_dir = tmp_path / 'run'
+  result = run('run_ppo.py', '--num_steps', '512', '--num_workers', '1', '--run_dir',
+               str(run_dir), '--clone_episodes', '1', '--clone_epochs', '2', *TINY)
+  assert result.returncode == 0, result.stderr[-3000:]
+  # One 30 s episode, held by the gait to the end.
+  assert re.search(r'Imitated 60\d steps of the scripted gait', result.stderr)
+  clone = json.loads((run_dir / 'config.json').read_text())['clone']
+  assert clone == dict(episodes=1, epochs=2, learning_rate=1e-3, action_noise=0.1)
+  cube = run('run_ppo.py', '--task', 'gait_cube_z', '--num_steps', '512', '--num_workers', '1',
+             '--run_dir', str(tmp_path / 'cube'), '--clone_episodes', '1', *TINY)
+  _one_line_error(cube, 'cannot imitate the scripted gait', 'not the cube')
 
 
 def _one_line_error(result, *fragments):

@@ -28,6 +28,12 @@ class PPOConfig:
     privileged_value: the value MLP also sees what only a simulation knows (the
       object's pose and velocities, the reward's inputs), as MuJoCo Playground's
       in-hand tasks give their critics; the policy's inputs are unchanged.
+    update_observation_statistics: whether PPO's batches keep updating the
+      observation normaliser; an imitated policy keeps the statistics of its
+      demonstrations, which a drifting normaliser would change under it.
+    value_warmup_iterations: the first iterations train the value alone, so
+      that a policy that starts good (imitation, `agents/ppo/cloning.py`) is
+      not pushed by the advantages of an untrained value.
   """
   unroll_length: int = 2048
   num_epochs: int = 4
@@ -45,3 +51,5 @@ class PPOConfig:
   initial_log_std: float = -1.0
   observation_clip: float = 10.0
   privileged_value: bool = False
+  update_observation_statistics: bool = True
+  value_warmup_iterations: int = 0

@@ -1,6 +1,7 @@
 """Loads a trained run (config.json and a checkpoint) into a deterministic actor."""
 
 import json
+import math
 import pathlib
 
 from agents.ppo import acting
@@ -17,6 +18,16 @@ class _Saved:
 
   def get_variables(self, names):
     return [self._variables[name] for name in names]
+
+
+def task_kwargs(settings, init=None, **overrides):
+  """The task options a run trained with (`init` another initial state)."""
+  init = init or settings['init']
+  kwargs = dict(init=init, observations=tuple(settings['observations']),
+                drop_penalty=settings.get('drop_penalty', 0.0))
+  if init == 'sgs' and 'sgs_sector_deg' in settings:  # Older runs used the default.
+    kwargs['sector'] = math.radians(settings['sgs_sector_deg'])
+  return dict(kwargs, **overrides)
 
 
 def load_run(run_dir, checkpoint=None):

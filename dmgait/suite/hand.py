@@ -17,17 +17,17 @@ AXES = collections.OrderedDict(
     x=(1.0, 0.0, 0.0), y=(0.0, 1.0, 0.0), z=(0.0, 0.0, 1.0))
 INITIALIZERS = ('sgs', 'fixed')
 NOISE_KEYS = ('q', 'q_d', 'c', 't_n')
-_SGS_OPTIONS = ('bank_size', 'cache_dir', 'settle_time')
+_SGS_OPTIONS = ('bank_size', 'cache_dir', 'settle_time', 'sector')
 TASK_OPTIONS = ('init', 'observations', 'noise', 'perturbation_force',
                 'perturbation_rate', 'drop_penalty', 'action_scale',
-                'log_observables', 'random') + _SGS_OPTIONS
+                'log_observables', 'random', 'gait_fraction') + _SGS_OPTIONS
 
 
 def gait(shape, axis, init='sgs', observations=tuple(task_module.OBSERVATION_COMPONENTS),
          noise=None, perturbation_force=0.0, perturbation_rate=10.0,
          drop_penalty=0.0, action_scale=task_module.ACTION_SCALE,
-         log_observables=False, random=None, environment_kwargs=None,
-         **sgs_options):
+         log_observables=False, random=None, gait_fraction=0.0,
+         environment_kwargs=None, **sgs_options):
   """Builds the environment that turns `shape` about `axis` (any unit 3-vector).
 
   Args:
@@ -46,8 +46,12 @@ def gait(shape, axis, init='sgs', observations=tuple(task_module.OBSERVATION_COM
     log_observables: add the reward's inputs and the object's state to the
       observation, for logging.
     random: seed or `np.random.RandomState` of every episode's random choices.
+    gait_fraction: with SGS, the share of episodes that start instead from a
+      state along the scripted gait (`initializers.GaitStates`), an exploration
+      aid outside the paper; round objects about z only.
     environment_kwargs: keyword arguments of `composer.Environment`.
-    **sgs_options: `bank_size`, `cache_dir`, `settle_time` of the sampler.
+    **sgs_options: `bank_size`, `cache_dir`, `settle_time`, `sector` of the
+      sampler (`initializers.StableGraspSampler`).
 
   Returns:
     A `dmgait.environment.Environment`.
@@ -64,7 +68,7 @@ def gait(shape, axis, init='sgs', observations=tuple(task_module.OBSERVATION_COM
   if unknown or (init == 'fixed' and set(sgs_options) - {'settle_time'}):
     raise ValueError(
         f'Unknown task options {sorted(unknown or sgs_options)} for init={init!r}; '
-        f'allowed: {", ".join(TASK_OPTIONS)} (bank_size and cache_dir with sgs).')
+        f'allowed: {", ".join(TASK_OPTIONS)} (bank_size, cache_dir and sector with sgs).')
   if isinstance(observations, str):
     observations = (observations,)
   hand = hand_module.Hand(
@@ -73,8 +77,15 @@ def gait(shape, axis, init='sgs', observations=tuple(task_module.OBSERVATION_COM
       contact_position_noise=noise.get('c', 0.0),
       contact_force_noise=noise.get('t_n', 0.0))
   obj = objects.Object(shape)
+  if not 0.0 <= gait_fraction <= 1.0 or (gait_fraction and init != 'sgs'):
+    raise ValueError(f'gait_fraction must be in [0, 1], with init=sgs; got '
+                     f'{gait_fraction} with init={init!r}.')
   if init == 'sgs':
     initializer = initializers.StableGraspSampler(hand, obj, axis, **sgs_options)
+    if gait_fraction:
+      initializer = initializers.Mixture(
+          [initializer, initializers.GaitStates(hand, obj, axis)],
+          [1.0 - gait_fraction, gait_fraction])
   else:
     initializer = initializers.FixedGrasp(hand, obj, axis, **sgs_options)
   task = task_module.Gait(

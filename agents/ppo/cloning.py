@@ -1,0 +1,41 @@
+"""A warm start outside the paper: the policy imitates the scripted gait before PPO.
+
+It tells apart two reasons PPO may not finger-gait from Stable Grasp Sampling:
+never finding a gait, or not keeping one it has. The scripted gait
+(`dmgait.scripted_gait`) is privileged and runs from the fixed grasp; the
+policy learns its actions from its own observations only, on episodes whose
+actions carry Gaussian noise so that it also sees how to recover (DART).
+"""
+
+import numpy as np
+
+from agents.ppo import acting
+from agents.ppo import collection
+from dmgait import initializers
+from dmgait import scripted_gait
+from dmgait import suite
+
+
+def scripted_gait_demonstrations(task, task_kwargs, config, episodes, action_noise, seed):
+  """Returns (observations, actions): the learner's inputs and the gait's clean actions.
+
+  `task_kwargs` are the fixed grasp's task options.
+  """
+  env = suite.load('hand', task, task_kwargs=dict(task_kwargs, random=seed))
+  if env.task.object.shape not in initializers.ROUND_SHAPES:
+    raise ValueError(f'the scripted gait turns the {", ".join(initializers.ROUND_SHAPES)} '
+                     f'only, not the {env.task.object.shape}')
+  gait = scripted_gait.ScriptedGait(env)
+  keys = collection.observation_keys(env) + collection.privileged_keys(env, config)
+  rng = np.random.RandomState(seed)
+  observations, actions = [], []
+  for _ in range(episodes):
+    timestep = env.reset()
+    while not timestep.last():
+      action = gait(timestep)
+      observations.append(acting.flatten(timestep.observation, keys))
+      actions.append(action)
+      noisy = action + rng.normal(0.0, action_noise, action.shape)
+      timestep = env.step(np.clip(noisy, -1.0, 1.0))
+  env.close()
+  return np.array(observations), np.array(actions)
