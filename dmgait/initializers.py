@@ -333,24 +333,17 @@ class GaitStates(_SettledGrasps):
     self._seed = int(seed)
 
   def _make_bank(self, physics, key):
-    del key  # A few seconds to build: no need for a file.
+    del physics, key  # A few seconds to build: no need for a file.
     # The gait drives a fixed-grasp environment of the same model.
     from dmgait import scripted_gait  # pylint: disable=g-import-not-at-top
     from dmgait.suite import hand as hand_domain  # pylint: disable=g-import-not-at-top
     env = hand_domain.gait(self._object.shape, self._axis, init='fixed')
-    gait = scripted_gait.ScriptedGait(env)  # Checks the axis.
-    rng = np.random.RandomState(self._seed)
     rows = []
-    for _ in range(self._episodes):
-      timestep = env.reset()
-      if env.physics.model.nq != physics.model.nq:
-        raise RuntimeError('The scripted gait ran on another model.')
-      while not timestep.last():
-        action = gait(timestep) + rng.normal(0.0, self._action_noise, 15)
-        timestep = env.step(np.clip(action, -1.0, 1.0))
-        state = env.task.grasp_state
-        if state.num_contacts >= 3 and not state.dropped:
-          rows.append(_snapshot(env.physics, state))
+    for _ in scripted_gait.noisy_episodes(env, self._episodes, self._action_noise,
+                                          np.random.RandomState(self._seed)):
+      state = env.task.grasp_state
+      if state.num_contacts >= 3 and not state.dropped:
+        rows.append(_snapshot(env.physics, state))
     env.close()
     if not rows:
       raise RuntimeError(f'The scripted gait never held the {self._object.shape}.')

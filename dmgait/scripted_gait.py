@@ -89,6 +89,23 @@ class ScriptedGait:
         yield from drive(5)
 
 
+def noisy_episodes(env, episodes, action_noise, rng):
+  """Runs `episodes` of the gait with Gaussian noise on its actions (so they also show recoveries).
+
+  Yields (timestep, action) once each noisy action is taken: the timestep the
+  gait chose at and its own action; the environment is in the state after.
+  """
+  gait = ScriptedGait(env)
+  for _ in range(episodes):
+    timestep = env.reset()
+    while not timestep.last():
+      action = gait(timestep)
+      noisy = action + rng.normal(0.0, action_noise, action.shape)
+      following = env.step(np.clip(noisy, -1.0, 1.0))
+      yield timestep, action
+      timestep = following
+
+
 def main(argv):
   del argv  # Unused.
   task = flags.FLAGS.task

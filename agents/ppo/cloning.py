@@ -25,17 +25,11 @@ def scripted_gait_demonstrations(task, task_kwargs, config, episodes, action_noi
   if env.task.object.shape not in initializers.ROUND_SHAPES:
     raise ValueError(f'the scripted gait turns the {", ".join(initializers.ROUND_SHAPES)} '
                      f'only, not the {env.task.object.shape}')
-  gait = scripted_gait.ScriptedGait(env)
   keys = collection.observation_keys(env) + collection.privileged_keys(env, config)
-  rng = np.random.RandomState(seed)
   observations, actions = [], []
-  for _ in range(episodes):
-    timestep = env.reset()
-    while not timestep.last():
-      action = gait(timestep)
-      observations.append(acting.flatten(timestep.observation, keys))
-      actions.append(action)
-      noisy = action + rng.normal(0.0, action_noise, action.shape)
-      timestep = env.step(np.clip(noisy, -1.0, 1.0))
+  for timestep, action in scripted_gait.noisy_episodes(
+      env, episodes, action_noise, np.random.RandomState(seed)):
+    observations.append(acting.flatten(timestep.observation, keys))
+    actions.append(action)
   env.close()
   return np.array(observations), np.array(actions)
