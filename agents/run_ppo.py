@@ -41,6 +41,8 @@ _INIT = flags.DEFINE_enum('init', 'sgs', ['sgs', 'fixed'], 'Initial states: Stab
 _OBSERVATIONS = flags.DEFINE_list('observations', ['q', 'q_d', 'c', 't_n', 'n_hat'],
                                   'Observation components the policy sees (the paper\'s ablations).')
 _SGS_SECTOR = flags.DEFINE_float('sgs_sector', 40.0, 'Width (degrees) of each finger\'s sector of the SGS annulus; 72 splits the whole annulus among the five fingers.')
+_EXPLORED_FRACTION = flags.DEFINE_float('explored_fraction', 0.0, 'Share of training episodes that start instead from states that a search of random set-point moves reached while turning the object (an exploration aid outside the paper that needs no gait; evaluation always starts from SGS).')
+_EXPLORE_EXPANSIONS = flags.DEFINE_integer('explore_expansions', 30000, 'Moves that search tries (about 5 ms each, once per object and axis; the states are cached with the SGS banks).')
 _GAIT_FRACTION = flags.DEFINE_float('gait_fraction', 0.0, 'Share of training episodes that start mid-gait, from states of the scripted gait, instead of SGS (an exploration aid outside the paper; evaluation always starts from SGS).')
 _CLONE_EPISODES = flags.DEFINE_integer('clone_episodes', 0, 'Episodes of the scripted gait whose actions the policy imitates before PPO starts (0: none; a warm start outside the paper, see agents/ppo/cloning.py).')
 _CLONE_EPOCHS = flags.DEFINE_integer('clone_epochs', 20, 'Passes of behaviour cloning over those episodes.')
@@ -118,6 +120,8 @@ def main(argv):
     settings = dict(task=_TASK.value, init=_INIT.value, seed=_SEED.value,
                     drop_penalty=_DROP_PENALTY.value, sgs_sector_deg=_SGS_SECTOR.value,
                     gait_fraction=_GAIT_FRACTION.value,
+                    explored_fraction=_EXPLORED_FRACTION.value,
+                    explore_expansions=_EXPLORE_EXPANSIONS.value,
                     clone=dict(episodes=_CLONE_EPISODES.value, epochs=_CLONE_EPOCHS.value,
                                learning_rate=_CLONE_LEARNING_RATE.value,
                                action_noise=_CLONE_ACTION_NOISE.value),
@@ -129,12 +133,17 @@ def main(argv):
   from dmgait import suite  # pylint: disable=g-import-not-at-top
   from agents.ppo import loading  # pylint: disable=g-import-not-at-top
   task_kwargs = loading.task_kwargs(settings, log_observables=config.privileged_value)
-  if settings.get('gait_fraction'):
-    task_kwargs['gait_fraction'] = settings['gait_fraction']
+  for option in ('gait_fraction', 'explored_fraction'):  # Training starts only.
+    if settings.get(option):
+      task_kwargs[option] = settings[option]
+  if settings.get('explored_fraction'):
+    task_kwargs['explore_expansions'] = settings['explore_expansions']
   try:
-    probe = suite.load('hand', settings['task'], task_kwargs=task_kwargs)  # No reset.
+    probe = suite.load('hand', settings['task'], task_kwargs=task_kwargs)
   except ValueError as e:
     fail(e)
+  if settings.get('explored_fraction'):
+    probe.reset()  # The search runs once here, not in every worker; then cached.
   from agents.ppo import collection  # pylint: disable=g-import-not-at-top
   from agents.ppo import learning  # pylint: disable=g-import-not-at-top
   from agents.ppo import networks as networks_module  # pylint: disable=g-import-not-at-top

@@ -19,7 +19,7 @@ import numpy as np
 
 from dmgait import atomic
 
-_ARRAYS = ('qpos', 'qvel', 'ctrl', 'contacts')
+_ARRAYS = ('qpos', 'qvel', 'ctrl', 'contacts')  # Every bank has these; some more.
 
 
 def default_dir() -> pathlib.Path:
@@ -42,10 +42,13 @@ def _read(path, key):
   with np.load(path, allow_pickle=False) as bank:
     if str(bank['key']) != key:
       return None
-    arrays = {name: bank[name] for name in _ARRAYS}
+    arrays = {name: bank[name] for name in bank.files if name not in ('key', 'attempts')}
     arrays['attempts'] = int(bank['attempts'])
+  missing = set(_ARRAYS) - set(arrays)
+  if missing:
+    raise ValueError(f'no {sorted(missing)}')
   if not len(arrays['qpos']) or any(
-      len(arrays[name]) != len(arrays['qpos']) for name in _ARRAYS):
+      len(arrays[name]) != len(arrays['qpos']) for name in arrays if name != 'attempts'):
     raise ValueError('arrays of different lengths')
   return arrays
 

@@ -4,6 +4,8 @@ Both place the object, put each fingertip at a target by inverse kinematics, set
 joint positions and set-points alike, and let the physics settle for `t_s`
 seconds; the soft contacts resolve any overlap. SGS draws many such grasps into
 a bank on disk, so a reset only copies a stored state and never recompiles.
+Options outside the paper start some episodes elsewhere: along the scripted
+gait, or at states that a search of random moves reached from SGS grasps.
 """
 
 from dm_control import composer
@@ -21,6 +23,9 @@ _ALGORITHM_VERSION = 1
 # Objects' geoms alone are in geom group 2 (xml/objects/common.xml).
 _OBJECT_GROUP = np.array([0, 0, 1, 0, 0, 0], np.uint8)
 _RAY_NUDGES = np.concatenate([np.zeros((1, 3)), 1e-6 * np.eye(3)])
+# MuJoCo resets the state after these; a search discards the move.
+_DIVERGED = (mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL,
+             mujoco.mjtWarning.mjWARN_BADQACC)
 
 
 def directions(azimuth, height=0.0):
@@ -99,6 +104,8 @@ class _SettledGrasps(composer.Initializer):
     self._ik = inverse_kinematics.FingertipIK(physics, self._hand)
     self._hand_qpos = np.array(physics.bind(self._hand.joints).qposadr)
     self._object_qpos = self._object.qpos_address
+    # Another bank's build may have just reset the data: place the frames again.
+    mujoco.mj_kinematics(physics.model.ptr, physics.data.ptr)
     frame = physics.bind(self._hand.palm_frame)
     self._frame_pos = frame.xpos.copy()
     self._frame_rot = frame.xmat.reshape(3, 3).copy()
@@ -171,9 +178,14 @@ class _SettledGrasps(composer.Initializer):
     physics.forward()  # Sensors describe the settled state, not the last step's start.
     return self._monitor.read(physics)
 
-  def __call__(self, physics, random_state):
+  def ensure_bank(self, physics):
+    """Loads or builds the bank for the compiled model, if not done; returns it."""
     if self._compiled:
       self._prepare(physics)
+    return self._bank
+
+  def __call__(self, physics, random_state):
+    self.ensure_bank(physics)
     self.restore(physics, random_state.randint(len(self._bank['qpos'])))
 
   def restore(self, physics, index):
@@ -182,6 +194,19 @@ class _SettledGrasps(composer.Initializer):
     physics.data.qvel[:] = self._bank['qvel'][index]
     physics.data.ctrl[:] = self._bank['ctrl'][index]
     physics.forward()
+
+
+def turn_about(axis, before, after):
+  """The angle (rad) about `axis` of the small rotation from `before` to `after`.
+
+  Orientations are quaternions in the frame of the unit `axis`; summed over
+  control steps this is the integral of w.k that the reward collects.
+  """
+  change, spin = np.zeros(4), np.zeros(3)
+  mujoco.mju_negQuat(change, before)
+  mujoco.mju_mulQuat(change, after, change.copy())
+  mujoco.mju_quat2Vel(spin, change, 1.0)
+  return float(spin @ axis)
 
 
 def _snapshot(physics, state):
@@ -244,10 +269,13 @@ class StableGraspSampler(_SettledGrasps):
     return dict(super()._params(), **self._sampler)
 
   def _make_bank(self, physics, key):
-    name = f'{self._object.shape}_{"_".join(f"{a:+.3f}" for a in self._axis)}.npz'
-    path = grasp_bank.default_dir() if self._cache_dir is None else self._cache_dir
     return grasp_bank.load_or_build(
-        f'{path}/{name}', key, lambda: self._sample_bank(physics))
+        self.bank_path(), key, lambda: self._sample_bank(physics))
+
+  def bank_path(self, prefix=''):
+    name = f'{prefix}{self._object.shape}_{"_".join(f"{a:+.3f}" for a in self._axis)}.npz'
+    path = grasp_bank.default_dir() if self._cache_dir is None else self._cache_dir
+    return f'{path}/{name}'
 
   def _sample_bank(self, physics):
     rng = np.random.RandomState(self._sampler['seed'])
@@ -350,6 +378,109 @@ class GaitStates(_SettledGrasps):
     return _stack(rows, attempts=len(rows))
 
 
+class ExploredGrasps(_SettledGrasps):
+  """Held grasps found by a tree of random set-point moves grown from SGS grasps.
+
+  Not part of the paper: the sampling-based exploration of the same lab's
+  follow-up work, which gives RL a reset distribution of states that a search
+  reached, here without any model of how to gait. Each expansion takes a node
+  (mostly one whose turn about k is near a turn drawn from a little past the
+  tree's range, so the tree grows along k), steers the set-points towards a
+  random target for `steps` control steps within the task's action bounds, and
+  keeps the end state if the fingertips alone hold the object with three or
+  more of them. The object's pose is used only to choose which node to grow,
+  as the reward uses its velocity. The bank is drawn evenly over the forward
+  turn reached, so states past several regrasps are as common as near-root ones.
+  """
+
+  def __init__(self, roots, expansions=30000, steps=10, bank_size=1000,
+               action_scale=task_module.ACTION_SCALE, seed=0):
+    """Initializes the search.
+
+    Args:
+      roots: the `StableGraspSampler` whose grasps the tree grows from.
+      expansions: how many moves the search tries.
+      steps: control steps per move.
+      bank_size: at most this many explored states are banked.
+      action_scale: the task's set-point change (rad) per control step.
+      seed: the seed of the search.
+    """
+    super().__init__(roots._hand, roots._object, roots._axis, settle_time=0.0)  # pylint: disable=protected-access
+    if expansions < 1 or steps < 1 or bank_size < 1:
+      raise ValueError(f'expansions, steps and bank_size must be at least 1; got '
+                       f'{expansions}, {steps}, {bank_size}.')
+    self._roots = roots
+    self._search = dict(expansions=int(expansions), steps=int(steps),
+                        bank_size=int(bank_size), action_scale=float(action_scale),
+                        seed=int(seed))
+
+  def _params(self):
+    return dict(super()._params(), roots=self._roots._params(), **self._search)  # pylint: disable=protected-access
+
+  def after_compile(self, physics, monitor):
+    super().after_compile(physics, monitor)
+    self._roots.after_compile(physics, monitor)
+
+  def _make_bank(self, physics, key):
+    roots = self._roots.ensure_bank(physics)
+    return grasp_bank.load_or_build(
+        self._roots.bank_path('explored_'), key, lambda: self._grow(physics, roots))
+
+  def _grow(self, physics, roots):
+    s = self._search
+    rng = np.random.RandomState(s['seed'])
+    low, high = physics.bind(self._hand.actuators).ctrlrange.T.copy()
+    substeps = round(task_module.CONTROL_TIMESTEP / physics.timestep())
+    axis = self._frame_rot @ self._axis  # The task axis in the world frame.
+    quaternion = slice(self._object_qpos + 3, self._object_qpos + 7)
+    rows = [dict(qpos=roots['qpos'][i], qvel=roots['qvel'][i], ctrl=roots['ctrl'][i],
+                 contacts=roots['contacts'][i], turn=0.0) for i in range(len(roots['qpos']))]
+    turns = np.zeros(len(rows))
+    warnings = physics.data.ptr.warning
+    diverged = lambda: sum(warnings[int(w)].number for w in _DIVERGED)
+    for _ in range(s['expansions']):
+      if rng.uniform() < 0.7:  # Grow along k; otherwise anywhere.
+        goal = rng.uniform(turns.min() - 0.2, turns.max() + 0.5)
+        near = np.argpartition(np.abs(turns - goal), min(20, len(turns) - 1))[:20]
+        node = rows[rng.choice(near)]
+      else:
+        node = rows[rng.randint(len(rows))]
+      physics.data.qpos[:], physics.data.qvel[:], physics.data.ctrl[:] = (
+          node['qpos'], node['qvel'], node['ctrl'])
+      setpoints = self._hand.joint_setpoints(physics)
+      target = (rng.uniform(low, high) if rng.uniform() < 0.5 else
+                np.clip(setpoints + rng.normal(0.0, 0.4, setpoints.shape), low, high))
+      turn, divergences = node['turn'], diverged()
+      for _ in range(s['steps']):
+        action = np.clip((target - setpoints) / s['action_scale']
+                         + rng.normal(0.0, 0.3, setpoints.shape), -1.0, 1.0)
+        setpoints = np.clip(setpoints + s['action_scale'] * action, low, high)
+        self._hand.set_joint_setpoints(physics, setpoints)
+        previous = physics.data.qpos[quaternion].copy()
+        mujoco.mj_step(physics.model.ptr, physics.data.ptr, substeps)
+        turn += turn_about(axis, previous, physics.data.qpos[quaternion])
+        state = self._monitor.read(physics)
+        if state.dropped:
+          break
+      held = state.num_contacts >= 3 and not state.other_hand_contact and not state.dropped
+      if held and diverged() == divergences:  # MuJoCo resets a diverged state.
+        rows.append(dict(_snapshot(physics, state), turn=turn))
+        turns = np.append(turns, turn)
+    return self._bank_of(rows[len(roots['qpos']):], rng)
+
+  def _bank_of(self, rows, rng):
+    """Draws up to `bank_size` rows evenly over the forward turn."""
+    forward = [row for row in rows if row['turn'] >= 0.0]
+    if not forward:
+      raise RuntimeError(f'The search never held the {self._object.shape} while turning it.')
+    turns = np.array([row['turn'] for row in forward])
+    bins = np.minimum((turns / (turns.max() + 1e-9) * 50).astype(int), 49)
+    weights = 1.0 / np.bincount(bins, minlength=50)[bins]
+    chosen = rng.choice(len(forward), min(self._search['bank_size'], len(forward)),
+                        replace=False, p=weights / weights.sum())
+    return _stack([forward[i] for i in np.sort(chosen)], attempts=self._search['expansions'])
+
+
 class Mixture(composer.Initializer):
   """Draws each episode's initializer at random, with the given probabilities."""
 
@@ -369,5 +500,7 @@ class Mixture(composer.Initializer):
       initializer.after_compile(physics, monitor)
 
   def __call__(self, physics, random_state):
+    for initializer in self._initializers:  # All built at once, in a fixed order.
+      initializer.ensure_bank(physics)
     index = random_state.choice(len(self._initializers), p=self._probabilities)
     self._initializers[index](physics, random_state)

@@ -2,6 +2,7 @@
 
 import os
 
+import mujoco
 import numpy as np
 import pytest
 
@@ -158,6 +159,35 @@ def test_gait_states_hold_the_object_mid_gait(make_env):
     env.task.after_step(env.physics, env.random_state)
     state = env.task.grasp_state
     assert state.num_contacts == bank['contacts'][index] and not state.dropped
+
+
+def test_explored_states_are_held_by_fingertips_and_turned_past_the_roots(make_env):
+  env = make_env('gait_sphere_z', explored_fraction=1.0, explore_expansions=400)
+  env.reset()
+  explored = env.task.initializer.initializers[1]
+  bank = explored.bank
+  assert (bank['contacts'] >= 3).all() and (bank['turn'] >= 0).all()
+  # Four hundred random moves turn the sphere well past where SGS left it.
+  assert bank['turn'].max() > 0.5, bank['turn'].max()
+  roots = env.task.initializer.initializers[0].bank['qpos']
+  assert not any(np.isclose(roots, qpos).all(axis=1).any() for qpos in bank['qpos'])
+  for index in (0, len(bank['qpos']) - 1):
+    explored.restore(env.physics, index)
+    env.task.after_step(env.physics, env.random_state)
+    state = env.task.grasp_state
+    assert state.num_contacts >= 3 and not state.other_hand_contact and not state.dropped
+
+
+@pytest.mark.parametrize('rotation_axis, expected', [
+    ((0, 0, 1), 0.1), ((0, 0, -1), -0.1), ((1, 0, 0), 0.0),
+    ((1, 0, 1), 0.1 / np.sqrt(2))])
+def test_the_search_measures_the_turn_about_the_task_axis(rotation_axis, expected):
+  start = np.array([np.cos(0.3), 0.0, np.sin(0.3), 0.0])  # Any orientation.
+  step = np.r_[np.cos(0.05), np.sin(0.05) * np.array(rotation_axis) / np.linalg.norm(rotation_axis)]
+  after = np.zeros(4)
+  mujoco.mju_mulQuat(after, step, start)  # 0.1 rad about rotation_axis, in the axis' frame.
+  assert initializers.turn_about(np.array([0.0, 0.0, 1.0]), start, after) == pytest.approx(
+      expected, abs=1e-9)
 
 
 def test_mixture_draws_from_each_initializer_with_its_probability(make_env):

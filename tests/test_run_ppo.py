@@ -87,14 +87,17 @@ def test_a_run_with_a_privileged_value_trains_and_evaluates(tmp_path):
   assert 'rotation_rad_median' in json.loads(result.stdout.strip().splitlines()[-1])
 
 
-def test_a_run_with_wide_sectors_and_gait_starts_trains_and_evaluates_from_sgs(tmp_path):
+def test_a_run_with_wide_sectors_gait_and_explored_starts_trains_and_evaluates_from_sgs(
+    tmp_path):
   run_dir = tmp_path / 'run'
   result = run('run_ppo.py', '--num_steps', '512', '--num_workers', '1', '--run_dir',
-               str(run_dir), '--sgs_sector', '72', '--gait_fraction', '0.5', *TINY)
+               str(run_dir), '--sgs_sector', '72', '--gait_fraction', '0.5',
+               '--explored_fraction', '0.25', '--explore_expansions', '50', *TINY)
   assert result.returncode == 0, result.stderr[-3000:]
   settings = json.loads((run_dir / 'config.json').read_text())
   assert settings['sgs_sector_deg'] == 72 and settings['gait_fraction'] == 0.5
-  # Evaluation starts from the run's SGS, never from the scripted gait's states.
+  assert settings['explored_fraction'] == 0.25 and settings['explore_expansions'] == 50
+  # Evaluation starts from the run's SGS, never from the gait's or the search's states.
   assert loading.task_kwargs(settings) == dict(
       init='sgs', observations=tuple(settings['observations']),
       drop_penalty=settings['drop_penalty'], sector=pytest.approx(np.deg2rad(72)))
