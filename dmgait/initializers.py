@@ -390,7 +390,8 @@ class ExploredGrasps(_SettledGrasps):
   keeps the end state if the fingertips alone hold the object with three or
   more of them. The object's pose is used only to choose which node to grow,
   as the reward uses its velocity. The bank is drawn evenly over the forward
-  turn reached, so states past several regrasps are as common as near-root ones.
+  turn reached, so states past several regrasps are as common as near-root
+  ones, and keeps those that stay held for `t_s`, settled, as SGS does.
   """
 
   def __init__(self, roots, expansions=30000, steps=10, bank_size=1000,
@@ -405,7 +406,7 @@ class ExploredGrasps(_SettledGrasps):
       action_scale: the task's set-point change (rad) per control step.
       seed: the seed of the search.
     """
-    super().__init__(roots._hand, roots._object, roots._axis, settle_time=0.0)  # pylint: disable=protected-access
+    super().__init__(roots._hand, roots._object, roots._axis, roots._settle_time)  # pylint: disable=protected-access
     if expansions < 1 or steps < 1 or bank_size < 1:
       raise ValueError(f'expansions, steps and bank_size must be at least 1; got '
                        f'{expansions}, {steps}, {bank_size}.')
@@ -466,19 +467,35 @@ class ExploredGrasps(_SettledGrasps):
       if held and diverged() == divergences:  # MuJoCo resets a diverged state.
         rows.append(dict(_snapshot(physics, state), turn=turn))
         turns = np.append(turns, turn)
-    return self._bank_of(rows[len(roots['qpos']):], rng)
+    return self._bank_of(physics, rows[len(roots['qpos']):], rng)
 
-  def _bank_of(self, rows, rng):
-    """Draws up to `bank_size` rows evenly over the forward turn."""
+  def _bank_of(self, physics, rows, rng):
+    """Up to `bank_size` stable states, drawn evenly over the forward turn.
+
+    A state is stable, as an SGS grasp, if three or more fingertips alone
+    still hold the object after `t_s` at its set-points; the settled state is kept.
+    """
     forward = [row for row in rows if row['turn'] >= 0.0]
-    if not forward:
-      raise RuntimeError(f'The search never held the {self._object.shape} while turning it.')
     turns = np.array([row['turn'] for row in forward])
-    bins = np.minimum((turns / (turns.max() + 1e-9) * 50).astype(int), 49)
+    bins = np.minimum((turns / (turns.max(initial=0.0) + 1e-9) * 50).astype(int), 49)
     weights = 1.0 / np.bincount(bins, minlength=50)[bins]
-    chosen = rng.choice(len(forward), min(self._search['bank_size'], len(forward)),
-                        replace=False, p=weights / weights.sum())
-    return _stack([forward[i] for i in np.sort(chosen)], attempts=self._search['expansions'])
+    order = rng.choice(len(forward), len(forward), replace=False, p=weights / weights.sum())
+    kept, tried = [], 0
+    for index in order:
+      row, tried = forward[index], tried + 1
+      physics.data.qpos[:], physics.data.qvel[:], physics.data.ctrl[:] = (
+          row['qpos'], row['qvel'], row['ctrl'])
+      mujoco.mj_step(physics.model.ptr, physics.data.ptr,
+                     round(self._settle_time / physics.timestep()))
+      physics.forward()  # Sensors describe the settled state.
+      state = self._monitor.read(physics)
+      if state.num_contacts >= 3 and not state.other_hand_contact and not state.dropped:
+        kept.append(dict(_snapshot(physics, state), turn=row['turn']))
+        if len(kept) == self._search['bank_size']:
+          break
+    if not kept:
+      raise RuntimeError(f'The search never held the {self._object.shape} while turning it.')
+    return _stack(kept, attempts=tried)
 
 
 class Mixture(composer.Initializer):
