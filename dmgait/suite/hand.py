@@ -105,7 +105,7 @@ def gait(shape, axis, init='sgs', observations=tuple(task_module.OBSERVATION_COM
     if extra:
       initializer = initializers.Mixture(
           [sampler] + [e for e, _ in extra],
-          [1.0 - sum(f for _, f in extra)] + [f for _, f in extra])
+          [max(0.0, 1.0 - sum(f for _, f in extra))] + [f for _, f in extra])
   else:
     initializer = initializers.FixedGrasp(hand, obj, axis, **sgs_options)
   task = task_module.Gait(
