@@ -133,11 +133,11 @@ def main(argv):
   from dmgait import suite  # pylint: disable=g-import-not-at-top
   from agents.ppo import loading  # pylint: disable=g-import-not-at-top
   task_kwargs = loading.task_kwargs(settings, log_observables=config.privileged_value)
-  for option in ('gait_fraction', 'explored_fraction'):  # Training starts only.
-    if settings.get(option):
-      task_kwargs[option] = settings[option]
+  if settings.get('gait_fraction'):  # Training starts only.
+    task_kwargs['gait_fraction'] = settings['gait_fraction']
   if settings.get('explored_fraction'):
-    task_kwargs['explore_expansions'] = settings['explore_expansions']
+    task_kwargs.update(explored_fraction=settings['explored_fraction'],
+                       explore_expansions=settings['explore_expansions'])
   try:
     probe = suite.load('hand', settings['task'], task_kwargs=task_kwargs)
   except ValueError as e:

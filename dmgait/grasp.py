@@ -25,6 +25,11 @@ class GraspState:
   other_hand_contact: bool  # A link or the palm touches the object.
   dropped: bool  # Resting on the palm or the table, or out of reach.
 
+  @property
+  def held_by_fingertips(self):
+    """Three or more fingertips, and nothing else, hold the object."""
+    return self.num_contacts >= 3 and not self.other_hand_contact and not self.dropped
+
   @classmethod
   def empty(cls, num_fingertips):
     """Nothing touching, nothing moving: the state before the first reset."""

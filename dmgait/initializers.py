@@ -190,9 +190,7 @@ class _SettledGrasps(composer.Initializer):
 
   def restore(self, physics, index):
     """Puts the simulation in banked grasp `index`."""
-    physics.data.qpos[:] = self._bank['qpos'][index]
-    physics.data.qvel[:] = self._bank['qvel'][index]
-    physics.data.ctrl[:] = self._bank['ctrl'][index]
+    _place(physics, {name: self._bank[name][index] for name in ('qpos', 'qvel', 'ctrl')})
     physics.forward()
 
 
@@ -207,6 +205,12 @@ def turn_about(axis, before, after):
   mujoco.mju_mulQuat(change, after, change.copy())
   mujoco.mju_quat2Vel(spin, change, 1.0)
   return float(spin @ axis)
+
+
+def _place(physics, row):
+  """Sets the state of a bank row (a snapshot); derived quantities are not updated."""
+  physics.data.qpos[:], physics.data.qvel[:], physics.data.ctrl[:] = (
+      row['qpos'], row['qvel'], row['ctrl'])
 
 
 def _snapshot(physics, state):
@@ -446,8 +450,7 @@ class ExploredGrasps(_SettledGrasps):
         node = rows[rng.choice(near)]
       else:
         node = rows[rng.randint(len(rows))]
-      physics.data.qpos[:], physics.data.qvel[:], physics.data.ctrl[:] = (
-          node['qpos'], node['qvel'], node['ctrl'])
+      _place(physics, node)
       setpoints = self._hand.joint_setpoints(physics)
       target = (rng.uniform(low, high) if rng.uniform() < 0.5 else
                 np.clip(setpoints + rng.normal(0.0, 0.4, setpoints.shape), low, high))
@@ -463,8 +466,7 @@ class ExploredGrasps(_SettledGrasps):
         state = self._monitor.read(physics)
         if state.dropped:
           break
-      held = state.num_contacts >= 3 and not state.other_hand_contact and not state.dropped
-      if held and diverged() == divergences:  # MuJoCo resets a diverged state.
+      if state.held_by_fingertips and diverged() == divergences:  # MuJoCo resets a diverged state.
         rows.append(dict(_snapshot(physics, state), turn=turn))
         turns = np.append(turns, turn)
     return self._bank_of(physics, rows[len(roots['qpos']):], rng)
@@ -483,13 +485,12 @@ class ExploredGrasps(_SettledGrasps):
     kept, tried = [], 0
     for index in order:
       row, tried = forward[index], tried + 1
-      physics.data.qpos[:], physics.data.qvel[:], physics.data.ctrl[:] = (
-          row['qpos'], row['qvel'], row['ctrl'])
+      _place(physics, row)
       mujoco.mj_step(physics.model.ptr, physics.data.ptr,
                      round(self._settle_time / physics.timestep()))
       physics.forward()  # Sensors describe the settled state.
       state = self._monitor.read(physics)
-      if state.num_contacts >= 3 and not state.other_hand_contact and not state.dropped:
+      if state.held_by_fingertips:
         kept.append(dict(_snapshot(physics, state), turn=row['turn']))
         if len(kept) == self._search['bank_size']:
           break
