@@ -69,6 +69,8 @@ _VALUE_COST = flags.DEFINE_float('value_cost', _DEFAULTS.value_cost, 'Value loss
 _NORMALIZE_VALUES = flags.DEFINE_bool('normalize_values', _DEFAULTS.normalize_values, 'Learn standardised returns.')
 _HIDDEN_SIZES = flags.DEFINE_list('hidden_sizes', [str(h) for h in _DEFAULTS.hidden_sizes], 'MLP widths.')
 _INITIAL_LOG_STD = flags.DEFINE_float('initial_log_std', _DEFAULTS.initial_log_std, 'Initial policy log std.')
+_NOISE_EXPONENT = flags.DEFINE_float('noise_exponent', _DEFAULTS.noise_exponent, 'Beta of the action noise\'s 1/f^beta spectrum: 0 white (PPO\'s usual), 0.5 or 1 (pink) keep each joint\'s noise going one way for longer.')
+_NOVELTY_COST = flags.DEFINE_float('novelty_cost', _DEFAULTS.novelty_cost, 'Weight of a novelty bonus (random network distillation on the policy\'s observations, unit scale) added to each step\'s reward; 0 off (outside the paper).')
 _PRIVILEGED_VALUE = flags.DEFINE_bool('privileged_value', _DEFAULTS.privileged_value, 'The value also sees the object\'s state (simulation only); the policy does not.')
 _UPDATE_OBSERVATION_STATISTICS = flags.DEFINE_bool('update_observation_statistics', _DEFAULTS.update_observation_statistics, 'PPO\'s batches keep updating the observation normaliser (turn off for an imitated policy).')
 _VALUE_WARMUP_ITERATIONS = flags.DEFINE_integer('value_warmup_iterations', _DEFAULTS.value_warmup_iterations, 'First iterations that train the value alone (for a warm-started policy).')
@@ -89,7 +91,9 @@ def flag_config():
       entropy_cost=_ENTROPY_COST.value, value_cost=_VALUE_COST.value,
       normalize_values=_NORMALIZE_VALUES.value,
       hidden_sizes=tuple(int(h) for h in _HIDDEN_SIZES.value),
-      initial_log_std=_INITIAL_LOG_STD.value, privileged_value=_PRIVILEGED_VALUE.value,
+      initial_log_std=_INITIAL_LOG_STD.value, noise_exponent=_NOISE_EXPONENT.value,
+      novelty_cost=_NOVELTY_COST.value,
+      privileged_value=_PRIVILEGED_VALUE.value,
       update_observation_statistics=_UPDATE_OBSERVATION_STATISTICS.value,
       value_warmup_iterations=_VALUE_WARMUP_ITERATIONS.value)
 
@@ -104,8 +108,7 @@ def main(argv):
       fail(f'cannot resume: {run_dir} has no config.json (is it a run directory?)')
     try:
       settings = json.loads((run_dir / 'config.json').read_text())
-      config = config_module.PPOConfig(**dict(
-          settings['ppo'], hidden_sizes=tuple(settings['ppo']['hidden_sizes'])))
+      config = config_module.from_json(settings['ppo'])
     except (ValueError, KeyError, TypeError) as e:
       fail(f'cannot resume: {run_dir}/config.json is corrupt ({e})')
     try:
@@ -155,6 +158,10 @@ def main(argv):
   action_size = spec.actions.shape[0]
   probe.close()
   batch_size = settings['num_workers'] * config.unroll_length
+  if config.novelty_cost < 0:
+    fail(f'--novelty_cost must be >= 0 (0 turns the bonus off), got {config.novelty_cost}')
+  if config.noise_exponent < 0:
+    fail(f'--noise_exponent must be >= 0 (0 white, 1 pink), got {config.noise_exponent}')
   if batch_size % config.num_minibatches:
     fail(f'workers x unroll_length ({batch_size}) must divide into '
          f'{config.num_minibatches} minibatches')
@@ -192,7 +199,8 @@ def main(argv):
              for k in results[0]['segment']}
 
   learner = learning.PPOLearner(networks, config, observation_size,
-                                settings['seed'], iterator=batches())
+                                settings['seed'], iterator=batches(),
+                                policy_input_size=policy_size)
   if saved:
     learner.restore(saved['learner'])
   elif settings.get('clone', {}).get('episodes'):

@@ -8,20 +8,32 @@ import pytest
 from dmgait import metrics
 
 
-@pytest.mark.parametrize('rate', [1.0, -0.5])
-def test_a_freely_spinning_object_turns_rate_times_time(make_env, rate):
+def _spinning(make_env, rate, damping_time=None):
+  """The sphere alone (no contacts, no gravity) spun about the hand's z axis at `rate`.
+
+  With `damping_time` tau the free joint's rotation is damped, so the spin
+  decays as exp(-t / tau).
+  """
   env = metrics.PhysicalMetrics(make_env('gait_sphere_z', init='fixed'))
   env.reset()
   physics = env.physics
-  # No contacts, no gravity: the sphere spins about the hand's z axis at `rate`.
   physics.model.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
   physics.model.opt.gravity[:] = 0.0
   joint = physics.bind(mjcf.get_frame_freejoint(env.task.object.mjcf_model))
   body = env.task.object.body_id
-  # A free joint's angular velocity is in the body frame.
-  omega = physics.data.xmat[body].reshape(3, 3).T @ np.array([0.0, 0.0, rate])
+  rotation = slice(int(joint.dofadr) + 3, int(joint.dofadr) + 6)
+  if damping_time:
+    physics.model.dof_damping[rotation] = physics.model.body_inertia[body] / damping_time
   physics.data.qvel[:] = 0.0
-  physics.data.qvel[joint.dofadr + 3:joint.dofadr + 6] = omega
+  # A free joint's angular velocity is in the body frame.
+  physics.data.qvel[rotation] = physics.data.xmat[body].reshape(3, 3).T @ np.array(
+      [0.0, 0.0, rate])
+  return env
+
+
+@pytest.mark.parametrize('rate', [1.0, -0.5])
+def test_a_freely_spinning_object_turns_rate_times_time(make_env, rate):
+  env = _spinning(make_env, rate)
   steps = 150  # 7.5 s.
   for _ in range(steps):
     env.step(np.zeros(15))
@@ -30,3 +42,18 @@ def test_a_freely_spinning_object_turns_rate_times_time(make_env, rate):
   assert summary['rotation_rad'] == pytest.approx(rate * steps * env.control_timestep(), rel=1e-3)
   assert summary['rotation_marks'] == [pytest.approx(rate * 5.0, rel=1e-3)]
   assert summary['contacts'][0] == steps  # Nothing touches it.
+
+
+def test_the_turn_is_counted_from_orientations_when_the_spin_changes_within_a_step(make_env):
+  # The spin decays by 18 % within each 50 ms control step, so w sampled once
+  # a step misses part of every step's turn.
+  tau, rate = 0.25, 2.0
+  env = _spinning(make_env, rate, damping_time=tau)
+  steps = 20  # 1 s.
+  sampled = 0.0
+  for _ in range(steps):
+    env.step(np.zeros(15))
+    sampled += float(env.task.grasp_state.angular_velocity[2]) * env.control_timestep()
+  expected = rate * tau * (1.0 - np.exp(-steps * env.control_timestep() / tau))
+  assert env.summary()['rotation_rad'] == pytest.approx(expected, rel=5e-3)
+  assert sampled < 0.95 * expected  # What a once-a-step sample of w would count.

@@ -47,16 +47,19 @@ def test_smoke_run_writes_metrics_checkpoints_and_plot(tmp_path, workers, init):
   assert settings['num_workers'] == workers and settings['init'] == init
 
 
-def test_resume_reproduces_the_uninterrupted_run(tmp_path):
+@pytest.mark.parametrize('exploration', [
+    [], ['--noise_exponent', '1', '--novelty_cost', '0.1']])  # Pink noise, a novelty bonus.
+def test_resume_reproduces_the_uninterrupted_run(tmp_path, exploration):
   whole, split = tmp_path / 'whole', tmp_path / 'split'
-  args = ['--num_workers', '2', *TINY]
+  args = ['--num_workers', '2', *exploration, *TINY]
   assert run('run_ppo.py', '--num_steps', '2560', '--run_dir', str(whole), *args).returncode == 0
   assert run('run_ppo.py', '--num_steps', '1536', '--run_dir', str(split), *args).returncode == 0
   resumed = run('run_ppo.py', '--num_steps', '2560', '--run_dir', str(split), '--resume', *args)
   assert resumed.returncode == 0, resumed.stderr[-3000:]
   assert len(rows(split)) == len(rows(whole)) == 5
   for a, b in zip(rows(whole), rows(split)):
-    for column in ('env_steps', 'episode_return', 'loss', 'policy_loss', 'value_loss', 'approx_kl'):
+    for column in ('env_steps', 'episode_return', 'loss', 'policy_loss', 'value_loss', 'approx_kl',
+                   'novelty_bonus'):
       assert a[column] == b[column], (column, a['iteration'])
 
 
@@ -134,6 +137,10 @@ def test_bad_input_gives_one_line_errors(tmp_path):
                   "Unknown task 'gait_cup_z'")
   _one_line_error(run('run_ppo.py', '--observations', 'q,speed', '--run_dir', str(tmp_path / 'b')),
                   "['speed']")
+  _one_line_error(run('run_ppo.py', '--noise_exponent', '-1', '--run_dir', str(tmp_path / 'c')),
+                  '--noise_exponent must be >= 0')
+  _one_line_error(run('run_ppo.py', '--novelty_cost', '-0.1', '--run_dir', str(tmp_path / 'd')),
+                  '--novelty_cost must be >= 0')
   _one_line_error(run('run_ppo.py', '--resume', '--run_dir', str(tmp_path / 'missing')),
                   'no config.json')
   _one_line_error(run('evaluate.py', '--run', str(tmp_path / 'missing')), 'no run directory')

@@ -11,6 +11,7 @@ from acme import core
 import numpy as np
 
 from agents.ppo import networks
+from agents.ppo import noise
 
 
 def flatten(observation, keys):
@@ -19,11 +20,17 @@ def flatten(observation, keys):
 
 
 class PPOActor(core.Actor):
-  """Samples from the Gaussian policy with seeded numpy noise."""
+  """Samples from the Gaussian policy with seeded numpy noise.
+
+  With `config.noise_exponent` > 0 the noise is colored (`agents/ppo/noise.py`):
+  each episode draws its sequences, `noise_length` steps long, at its start.
+  """
 
   def __init__(self, config, observation_keys, action_size, variable_source, seed,
-               deterministic=False):
+               deterministic=False, noise_length=600):
     self._config = config
+    self._noise_length = noise_length
+    self._noise = None
     self._keys = tuple(observation_keys)
     self._action_size = action_size
     self._source = variable_source
@@ -51,8 +58,7 @@ class PPOActor(core.Actor):
     mean = self._policy.mean(normalized)
     if self._deterministic:
       return mean
-    action = (mean + self._policy.std * self._rng.standard_normal(self._action_size)
-              ).astype(np.float32)
+    action = (mean + self._policy.std * self._next_noise()).astype(np.float32)
     record = self.segment
     record['observation'].append(flat)
     record['action'].append(action)
@@ -60,8 +66,19 @@ class PPOActor(core.Actor):
     record['value'].append(self._policy.value(normalized))
     return action
 
+  def _next_noise(self):
+    if self._config.noise_exponent == 0:
+      return self._rng.standard_normal(self._action_size)
+    if self._noise is None or self._noise_step == self._noise_length:
+      self._noise = noise.colored_noise(self._config.noise_exponent, self._action_size,
+                                        self._noise_length, self._rng)
+      self._noise_step = 0
+    self._noise_step += 1
+    return self._noise[:, self._noise_step - 1]
+
   def observe_first(self, timestep):
     del timestep  # The first observation is recorded by select_action.
+    self._noise = None  # Every episode draws its own noise.
 
   def observe(self, action, next_timestep):
     if self._deterministic:

@@ -21,6 +21,7 @@ import ray
 from agents.ppo import acting
 from dmgait import metrics
 from dmgait import suite
+from dmgait import task as task_module
 from dmgait import wrappers
 
 
@@ -83,7 +84,9 @@ class Worker:
     keys = observation_keys(self._env) + privileged_keys(self._env, config)
     action_size = self._env.action_spec().shape[0]
     self._variables = _Variables()
-    self._actor = acting.PPOActor(config, keys, action_size, self._variables, seed)
+    episode_steps = int(round(task_module.TIME_LIMIT / self._env.control_timestep()))
+    self._actor = acting.PPOActor(config, keys, action_size, self._variables, seed,
+                                  noise_length=episode_steps)
     self._loop = environment_loop.EnvironmentLoop(
         self._budget, self._actor, counter=counting.Counter(),
         logger=loggers.NoOpLogger(), should_update=False)

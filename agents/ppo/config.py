@@ -24,7 +24,17 @@ class PPOConfig:
       statistics (the value head's output is de-normalised for GAE).
     hidden_sizes: widths of the policy's and the value's MLP layers.
     initial_log_std: the policy's initial log standard deviation.
+    noise_exponent: beta of the action noise's 1/f^beta power spectrum: 0 is
+      PPO's usual white noise; above 0 the noise of each joint keeps its
+      direction for longer at the same per-step variance (0.5 is the best on
+      average in Hollenstein et al. 2023, 1 is pink; `agents/ppo/noise.py`).
     observation_clip: normalised observations are clipped to +-this.
+    novelty_cost: weight of the random-network-distillation novelty bonus
+      added to every step's reward (`agents/ppo/novelty.py`); the bonus has
+      unit standard deviation; 0 turns it off. Outside the paper.
+    novelty_hidden_sizes: widths of the novelty target's and predictor's MLPs.
+    novelty_embedding_size: the size of their output, the embedding the
+      predictor learns to match.
     privileged_value: the value MLP also sees what only a simulation knows (the
       object's pose and velocities, the reward's inputs), as MuJoCo Playground's
       in-hand tasks give their critics; the policy's inputs are unchanged.
@@ -49,7 +59,17 @@ class PPOConfig:
   normalize_values: bool = False
   hidden_sizes: tuple = (256, 256)
   initial_log_std: float = -1.0
+  noise_exponent: float = 0.0
   observation_clip: float = 10.0
+  novelty_cost: float = 0.0
+  novelty_hidden_sizes: tuple = (128, 128)
+  novelty_embedding_size: int = 64
   privileged_value: bool = False
   update_observation_statistics: bool = True
   value_warmup_iterations: int = 0
+
+
+def from_json(values):
+  """The PPOConfig of a config.json's `ppo` entry (JSON turns tuples into lists)."""
+  tuples = {f.name for f in dataclasses.fields(PPOConfig) if isinstance(f.default, tuple)}
+  return PPOConfig(**{k: tuple(v) if k in tuples else v for k, v in dict(values).items()})

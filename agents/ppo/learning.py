@@ -16,6 +16,7 @@ import optax
 import rlax
 
 from agents.ppo import normalization
+from agents.ppo import novelty
 
 
 class TrainingState(NamedTuple):
@@ -42,7 +43,7 @@ class PPOLearner(core.Learner):
   """Proximal policy optimisation on batches of fixed-length segments."""
 
   def __init__(self, networks, config, observation_size, seed,
-               iterator: Iterator[dict], logger=None):
+               iterator: Iterator[dict], logger=None, policy_input_size=None):
     self._networks = networks
     self._config = config
     self._iterator = iterator
@@ -57,6 +58,10 @@ class PPOLearner(core.Learner):
         observation_size)
     self._return_statistics = normalization.RunningStatistics.zeros(1)
     self._num_updates = 0
+    # The novelty bonus reads what the policy reads, never privileged inputs.
+    self._policy_input_size = policy_input_size or observation_size
+    self._novelty = (novelty.Novelty(config, self._policy_input_size, seed)
+                     if config.novelty_cost else None)
     self._update = jax.jit(self._make_update())
     self._gae = jax.jit(lambda r, e, v: advantages_and_returns(
         r, e, v, config.discount, config.gae_lambda))
@@ -116,11 +121,21 @@ class PPOLearner(core.Learner):
   def learn(self, segments):
     config = self._config
     observations = np.asarray(segments['observation'])
+    normalized = self._observation_statistics.normalize(
+        observations, config.observation_clip).astype(np.float32)
     values = np.asarray(segments['value'], np.float64)
     if config.normalize_values:  # The value head works in normalised returns.
       values = values * self._return_statistics.std + self._return_statistics.mean
+    rewards = np.asarray(segments['reward'], np.float64)
+    extra_metrics = {}
+    if self._novelty:
+      bonus = self._novelty.bonus(normalized[..., :self._policy_input_size],
+                                  segments['end'])
+      rewards = rewards + config.novelty_cost * bonus
+      extra_metrics = dict(novelty_bonus=float(bonus.mean()),
+                           novelty_loss=float(self._novelty.last_loss))
     advantages, returns = self._gae(
-        np.asarray(segments['reward']), np.asarray(segments['end'], np.float64), values)
+        rewards, np.asarray(segments['end'], np.float64), values)
     returns = np.asarray(returns)
     self._return_statistics = self._return_statistics.update(returns.reshape(-1, 1))
     target = returns
@@ -128,8 +143,7 @@ class PPOLearner(core.Learner):
       target = (returns - self._return_statistics.mean) / self._return_statistics.std
     flat = lambda x: np.asarray(x).reshape((-1,) + np.shape(x)[2:])
     batch = dict(
-        observation=flat(self._observation_statistics.normalize(
-            observations, config.observation_clip)).astype(np.float32),
+        observation=flat(normalized),
         action=flat(segments['action']).astype(np.float32),
         log_prob=flat(segments['log_prob']).astype(np.float32),
         advantage=flat(advantages).astype(np.float32),
@@ -141,7 +155,7 @@ class PPOLearner(core.Learner):
     if config.update_observation_statistics:
       self._observation_statistics = self._observation_statistics.update(
           observations.reshape(-1, observations.shape[-1]))
-    self.last_metrics = {k: float(v) for k, v in metrics.items()}
+    self.last_metrics = dict({k: float(v) for k, v in metrics.items()}, **extra_metrics)
     if self._logger:
       self._logger.write(self.last_metrics)
 
@@ -195,7 +209,8 @@ class PPOLearner(core.Learner):
     return dict(state=jax.device_get(self._state),
                 observation_statistics=tuple(self._observation_statistics),
                 return_statistics=tuple(self._return_statistics),
-                num_updates=self._num_updates)
+                num_updates=self._num_updates,
+                novelty=self._novelty.save() if self._novelty else None)
 
   def restore(self, saved):
     self._state = TrainingState(*jax.tree.map(jnp.asarray, tuple(saved['state'])))
@@ -203,3 +218,5 @@ class PPOLearner(core.Learner):
         *saved['observation_statistics'])
     self._return_statistics = normalization.RunningStatistics(*saved['return_statistics'])
     self._num_updates = saved.get('num_updates', 0)  # Older runs had no warm-up.
+    if self._novelty:
+      self._novelty.restore(saved['novelty'])

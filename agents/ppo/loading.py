@@ -37,8 +37,7 @@ def load_run(run_dir, checkpoint=None):
     raise checkpoints.CheckpointError(f'no run directory {run_dir}')
   try:
     settings = json.loads((run_dir / 'config.json').read_text())
-    config = config_module.PPOConfig(**dict(
-        settings['ppo'], hidden_sizes=tuple(settings['ppo']['hidden_sizes'])))
+    config = config_module.from_json(settings['ppo'])
   except FileNotFoundError:
     raise checkpoints.CheckpointError(f'{run_dir} has no config.json') from None
   except (ValueError, KeyError, TypeError) as e:
