@@ -15,6 +15,7 @@ import numpy as np
 import optax
 import rlax
 
+from agents.ppo import minibatches
 from agents.ppo import normalization
 from agents.ppo import novelty
 
@@ -99,17 +100,9 @@ class PPOLearner(core.Learner):
         updates, opt_state = self._optimizer.update(gradients, opt_state, params)
         return (optax.apply_updates(params, updates), opt_state), metrics
 
-      def epoch(carry, key):
-        params, opt_state = carry
-        size = batch['action'].shape[0]
-        order = jax.random.permutation(key, size)
-        minibatches = jax.tree.map(
-            lambda x: x[order].reshape((config.num_minibatches, -1) + x.shape[1:]), batch)
-        return jax.lax.scan(minibatch_step, (params, opt_state), minibatches)
-
-      key, *epoch_keys = jax.random.split(state.key, config.num_epochs + 1)
-      (params, opt_state), metrics = jax.lax.scan(
-          epoch, (state.params, state.opt_state), jnp.stack(epoch_keys))
+      (params, opt_state), metrics, key = minibatches.epochs(
+          minibatch_step, (state.params, state.opt_state), batch, state.key,
+          config.num_epochs, config.num_minibatches)
       return TrainingState(params, opt_state, key), jax.tree.map(jnp.mean, metrics)
 
     return update

@@ -19,6 +19,7 @@ import jax.numpy as jnp
 import numpy as np
 import optax
 
+from agents.ppo import minibatches
 from agents.ppo import normalization
 
 
@@ -81,15 +82,9 @@ class Novelty:
         updates, opt_state = self._optimizer.update(gradients, opt_state, predictor)
         return (optax.apply_updates(predictor, updates), opt_state), value
 
-      def epoch(carry, key):
-        order = jax.random.permutation(key, observations.shape[0])
-        minibatches = observations[order].reshape(
-            (config.num_minibatches, -1) + observations.shape[1:])
-        return jax.lax.scan(minibatch_step, carry, minibatches)
-
-      key, *epoch_keys = jax.random.split(state.key, config.num_epochs + 1)
-      (predictor, opt_state), losses = jax.lax.scan(
-          epoch, (state.predictor, state.opt_state), jnp.stack(epoch_keys))
+      (predictor, opt_state), losses, key = minibatches.epochs(
+          minibatch_step, (state.predictor, state.opt_state), observations, state.key,
+          config.num_epochs, config.num_minibatches)
       return NoveltyState(state.target, predictor, opt_state, key), jnp.mean(losses)
 
     return update
