@@ -83,12 +83,21 @@ def test_action_moves_setpoints_by_the_scale_within_joint_ranges(env):
   env.step(np.r_[np.zeros(4), -7.0, np.zeros(10)])  # Beyond -1: clipped to -1.
   change = hand.joint_setpoints(env.physics) - before
   assert change[4] == pytest.approx(-task_module.ACTION_SCALE, abs=1e-12)
-  for _ in range(100):
-    env.step(np.ones(15))
-    if env.task.grasp_state.dropped:
-      env.reset()
-  high = env.physics.bind(hand.actuators).ctrlrange[:, 1]
-  assert np.all(hand.joint_setpoints(env.physics) <= high + 1e-12)
+
+
+@pytest.mark.parametrize('direction', [1.0, -1.0])
+def test_setpoints_stop_at_the_joint_limits_and_turn_back_at_once(env, direction):
+  # A set-point that could wind up past its joint's limit would need as many
+  # steps back before the joint moved at all.
+  hand = env.task.hand
+  low, high = env.physics.bind(hand.joints).range.T
+  limit = high if direction > 0 else low
+  hand.set_joint_setpoints(env.physics, limit)
+  env.step(np.full(15, direction))
+  np.testing.assert_allclose(hand.joint_setpoints(env.physics), limit, atol=1e-12)
+  env.step(np.full(15, -direction))
+  np.testing.assert_allclose(hand.joint_setpoints(env.physics),
+                             limit - direction * task_module.ACTION_SCALE, atol=1e-12)
 
 
 def test_observation_subsets_are_the_papers_components(make_env):

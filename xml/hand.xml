@@ -18,22 +18,22 @@
       <joint type="hinge" damping="0.05" armature="0.002"/>
       <geom contype="2" conaffinity="1" condim="3" friction="1 0.005 0.0001"
             density="1000" rgba="0.15 0.15 0.17 1"/>
-      <!-- Position servo with the real hand's 0.5 N m torque limit. -->
-      <position kp="4" dampratio="1" forcerange="-0.5 0.5"/>
+      <!-- Position servo with the real hand's 0.5 N m torque limit. Its set-point
+           range is the joint's (inheritrange): the compiler's degrees convert joint
+           ranges but not ctrlrange, so a ctrlrange written in degrees would be read
+           in radians and let set-points wind up far past the joint's limits. -->
+      <position kp="4" dampratio="1" forcerange="-0.5 0.5" inheritrange="1"/>
       <default class="palm">
         <geom type="cylinder" size="0.085 0.01" pos="0 0 -0.01" rgba="0.3 0.3 0.33 1"/>
       </default>
       <default class="roll">
         <joint axis="1 0 0" range="-25 25"/>
-        <position ctrlrange="-25 25"/>
       </default>
       <default class="proximal">
         <joint axis="0 -1 0" range="-30 80"/>
-        <position ctrlrange="-30 80"/>
       </default>
       <default class="distal">
         <joint axis="0 -1 0" range="0 95"/>
-        <position ctrlrange="0 95"/>
       </default>
       <default class="base_link">
         <geom type="box" size="0.012 0.012 0.0075" pos="0 0 0.0075"/>
