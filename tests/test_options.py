@@ -69,7 +69,7 @@ def test_bad_actions_are_refused(env, action, message):
     env.step(action)
 
 
-def test_action_moves_setpoints_by_the_scale_within_joint_ranges(env):
+def test_action_moves_setpoints_by_the_scale(env):
   hand = env.task.hand
   before = hand.joint_setpoints(env.physics).copy()
   action = np.zeros(15)
