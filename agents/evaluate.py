@@ -3,8 +3,10 @@
     python agents/evaluate.py --run runs/gait_sphere_z --episodes 20 --json
 
 Episodes last 30 s of simulated time unless the object is dropped. Prints the
-return, radians turned about the axis per episode (median, mean), the mean
-w.k while at least three fingertips hold the object, the drop rate, the mean
+return, radians turned about the axis per episode (median, mean), and of
+them the radians turned while three or more fingertips and nothing else hold
+the object (the reward's condition; rolling it on the links is not gaiting),
+the mean w.k while at least three fingertips hold the object, the drop rate, the mean
 time to a drop and the share of steps with 0..5 fingertips on the object.
 """
 
@@ -98,6 +100,7 @@ def main(argv):
   env.close()
 
   rotations = np.array([e['rotation_rad'] for e in episodes])
+  fingertip_rotations = np.array([e['rotation_fingertips_rad'] for e in episodes])
   # A dropped object turns no further: its last reading stands for later marks.
   marks = round(task_module.TIME_LIMIT / metrics.MARK_SECONDS)
   by_time = np.median([(e['rotation_marks'] + [e['rotation_rad']] * marks)[:marks]
@@ -111,6 +114,8 @@ def main(argv):
       return_mean=float(np.mean([e['episode_return'] for e in episodes])),
       rotation_rad_median=float(np.median(rotations)),
       rotation_rad_mean=float(np.mean(rotations)),
+      rotation_fingertips_rad_median=float(np.median(fingertip_rotations)),
+      rotation_fingertips_rad_mean=float(np.mean(fingertip_rotations)),
       rotation_rad_median_by_time={
           f'{(i + 1) * metrics.MARK_SECONDS:g}': float(v) for i, v in enumerate(by_time)},
       angvel_mean=float(np.mean(held)),
@@ -129,6 +134,8 @@ def main(argv):
   print(f'  radians turned (mean)       {result["rotation_rad_mean"]:9.2f}')
   print('  ... by time (median)        ' + '  '.join(
       f'{t} s: {v:.2f}' for t, v in result['rotation_rad_median_by_time'].items()))
+  print(f'  ... by fingertips only      {result["rotation_fingertips_rad_median"]:9.2f}   '
+        f'(median; mean {result["rotation_fingertips_rad_mean"]:.2f})')
   print(f'  w.k while held (mean rad/s) {result["angvel_mean"]:9.3f}')
   print(f'  drop rate                   {result["drop_rate"]:9.1%}')
   ttd = result['time_to_drop_s_mean']

@@ -8,6 +8,11 @@ The turn of a control step is read from the object's orientations at its start
 and end, not from w sampled once in it: a set-point step moves the fingers,
 and the object with them, mostly early in the step, so w at its end
 under-counts the turn (by 10-25 % for the shipped policy).
+
+The turn is also summed over the steps that end with the object held by three
+or more fingertips and nothing else, the reward's own condition: an object
+rolled on the finger links, or pushed while one fingertip touches it, turns
+without being finger-gaited, and only the first sum counts it.
 """
 
 import numpy as np
@@ -31,6 +36,7 @@ class PhysicalMetrics(wrappers.EnvironmentWrapper):
 
   def _start(self):
     self.rotation = 0.0  # Radians turned about the axis k so far.
+    self.rotation_fingertips = 0.0  # ... in steps that end held by fingertips only.
     self.rotation_marks = []  # `rotation` at every MARK_SECONDS of the episode.
     self.held_spin = []  # w.k at each step with >= 3 fingertips on the object.
     self.dropped = False
@@ -67,7 +73,10 @@ class PhysicalMetrics(wrappers.EnvironmentWrapper):
     task = self._environment.task
     state = task.grasp_state
     spin = float(state.angular_velocity @ task.axis)
-    self.rotation += self._turn()
+    turn = self._turn()
+    self.rotation += turn
+    if state.held_by_fingertips:
+      self.rotation_fingertips += turn
     self.steps += 1
     if self.steps % self._mark_steps == 0:
       self.rotation_marks.append(self.rotation)
@@ -84,6 +93,7 @@ class PhysicalMetrics(wrappers.EnvironmentWrapper):
     return dict(
         rotation_rad=self.rotation,
         rotation_marks=list(self.rotation_marks),
+        rotation_fingertips_rad=self.rotation_fingertips,
         angvel_held=float(np.mean(self.held_spin)) if self.held_spin else 0.0,
         dropped=self.dropped,
         time_to_drop_s=self.time_to_drop,

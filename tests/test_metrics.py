@@ -42,6 +42,7 @@ def test_a_freely_spinning_object_turns_rate_times_time(make_env, rate):
   assert summary['rotation_rad'] == pytest.approx(rate * steps * env.control_timestep(), rel=1e-3)
   assert summary['rotation_marks'] == [pytest.approx(rate * 5.0, rel=1e-3)]
   assert summary['contacts'][0] == steps  # Nothing touches it.
+  assert summary['rotation_fingertips_rad'] == 0.0  # So no fingertip turned it.
 
 
 def test_the_turn_is_counted_from_orientations_when_the_spin_changes_within_a_step(make_env):

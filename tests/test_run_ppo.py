@@ -71,7 +71,8 @@ def test_evaluate_prints_physical_metrics_as_json(tmp_path):
                '--noise', 'q=0.01', '--perturbation_force', '0.5')
   assert result.returncode == 0, result.stderr[-3000:]
   report = json.loads(result.stdout.strip().splitlines()[-1])
-  for key in ('return_mean', 'rotation_rad_median', 'rotation_rad_mean', 'angvel_mean',
+  for key in ('return_mean', 'rotation_rad_median', 'rotation_rad_mean',
+              'rotation_fingertips_rad_median', 'rotation_fingertips_rad_mean', 'angvel_mean',
               'drop_rate', 'time_to_drop_s_mean', 'contacts_histogram'):
     assert key in report
   assert report['episodes'] == 2 and len(report['contacts_histogram']) == 6

@@ -25,6 +25,8 @@ def test_the_scripted_gait_turns_round_objects_a_full_turn_in_an_episode(make_en
     breaks = np.flatnonzero(touching[:-1, tip] & ~touching[1:, tip])
     assert len(breaks) >= 3, tip
   assert summary['contacts'][:3].sum() == 0  # Always three or more fingertips hold.
+  # ... and nothing else, so all of the turn is the fingertips'.
+  assert summary['rotation_fingertips_rad'] == pytest.approx(summary['rotation_rad'], rel=0.02)
 
 
 def test_the_scripted_gait_is_about_z_only(make_env):
