@@ -246,6 +246,7 @@ def main(argv):
     logger.write(dict(
         progress, steps_per_second=batch_size / seconds, episodes=len(episodes),
         episode_return=mean('episode_return'), rotation_rad=mean('rotation_rad'),
+        rotation_fingertips_rad=mean('rotation_fingertips_rad'),
         drop_rate=mean('dropped'), episode_length=mean('steps'),
         collect_s=iteration_info['collect_s'],
         learn_s=seconds - iteration_info['collect_s'], **learner.last_metrics))

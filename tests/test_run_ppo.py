@@ -38,8 +38,8 @@ def test_smoke_run_writes_metrics_checkpoints_and_plot(tmp_path, workers, init):
   assert [int(r['env_steps']) for r in metrics] == list(
       range(256 * workers, 1536 + 256 * workers - 1, 256 * workers))[:len(metrics)]
   assert int(metrics[-1]['env_steps']) >= 1536
-  for column in ('episode_return', 'rotation_rad', 'drop_rate', 'loss', 'approx_kl',
-                 'entropy', 'steps_per_second'):
+  for column in ('episode_return', 'rotation_rad', 'rotation_fingertips_rad', 'drop_rate',
+                 'loss', 'approx_kl', 'entropy', 'steps_per_second'):
     assert metrics[-1][column] != ''
   assert os.listdir(run_dir / 'checkpoints')
   assert (run_dir / 'learning_curve.png').stat().st_size > 1000

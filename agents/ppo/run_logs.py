@@ -11,7 +11,7 @@ from dmgait import atomic
 
 COLUMNS = (
     'iteration', 'env_steps', 'wall_time_s', 'steps_per_second', 'episodes',
-    'episode_return', 'rotation_rad', 'drop_rate', 'episode_length', 'loss',
+    'episode_return', 'rotation_rad', 'rotation_fingertips_rad', 'drop_rate', 'episode_length', 'loss',
     'policy_loss', 'value_loss', 'entropy', 'approx_kl', 'clip_fraction',
     'collect_s', 'learn_s', 'novelty_bonus')
 
@@ -62,6 +62,12 @@ def plot(csv_path, png_path, title):
     axis.plot(steps, _smooth(values), color='tab:blue')
     axis.set_ylabel(label)
     axis.grid(alpha=0.3)
+  # Runs older than this column leave it empty.
+  tips = [(x, float(r['rotation_fingertips_rad'])) for x, r in zip(steps, rows)
+          if r.get('rotation_fingertips_rad') not in (None, '', 'nan')]
+  if tips:
+    bottom.plot([x for x, _ in tips], _smooth([v for _, v in tips]), color='tab:green',
+                label='... by fingertips only')
   bottom.axhline(2 * math.pi, color='tab:red', ls='--', lw=1, label='one turn')
   bottom.legend(loc='upper left')
   bottom.set_xlabel('environment steps (millions)')
