@@ -3,11 +3,11 @@
     python agents/evaluate.py --run runs/gait_sphere_z --episodes 20 --json
 
 Episodes last 30 s of simulated time unless the object is dropped. Prints the
-return, radians turned about the axis per episode (median, mean), and of
-them the radians turned while three or more fingertips and nothing else hold
-the object (the reward's condition; rolling it on the links is not gaiting),
-the mean w.k while at least three fingertips hold the object, the drop rate, the mean
-time to a drop and the share of steps with 0..5 fingertips on the object.
+return, radians turned about the axis per episode (median, mean), and of them
+those turned while three or more fingertips and nothing else hold the object
+(the reward's condition; rolling it on the links is not gaiting), the mean w.k
+while at least three fingertips hold the object, the drop rate, the mean time
+to a drop and the share of steps with 0..5 fingertips on the object.
 """
 
 import json

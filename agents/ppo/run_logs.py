@@ -11,9 +11,9 @@ from dmgait import atomic
 
 COLUMNS = (
     'iteration', 'env_steps', 'wall_time_s', 'steps_per_second', 'episodes',
-    'episode_return', 'rotation_rad', 'rotation_fingertips_rad', 'drop_rate', 'episode_length', 'loss',
-    'policy_loss', 'value_loss', 'entropy', 'approx_kl', 'clip_fraction',
-    'collect_s', 'learn_s', 'novelty_bonus')
+    'episode_return', 'rotation_rad', 'rotation_fingertips_rad', 'drop_rate',
+    'episode_length', 'loss', 'policy_loss', 'value_loss', 'entropy', 'approx_kl',
+    'clip_fraction', 'collect_s', 'learn_s', 'novelty_bonus')
 
 
 class MetricsCSV(loggers.Logger):
