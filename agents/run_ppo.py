@@ -48,6 +48,7 @@ _CLONE_EPISODES = flags.DEFINE_integer('clone_episodes', 0, 'Episodes of the scr
 _CLONE_EPOCHS = flags.DEFINE_integer('clone_epochs', 20, 'Passes of behaviour cloning over those episodes.')
 _CLONE_LEARNING_RATE = flags.DEFINE_float('clone_learning_rate', 1e-3, 'Adam step size of behaviour cloning.')
 _CLONE_ACTION_NOISE = flags.DEFINE_float('clone_action_noise', 0.1, 'Std of the noise on the scripted gait\'s actions while it is recorded.')
+_CLONE_SGS_FRACTION = flags.DEFINE_float('clone_sgs_fraction', 0.0, 'Share of those episodes that start from SGS grasps, played by the gait that follows the object (held episodes only), instead of the fixed grasp: they show how to take hold first.')
 _DROP_PENALTY = flags.DEFINE_float('drop_penalty', 50.0, 'Reward lost on the step that drops the object (0: the paper\'s eq. 2 alone; see README).')
 _RUN_DIR = flags.DEFINE_string('run_dir', None, 'Where the run lives; default runs/<task>.')
 _RESUME = flags.DEFINE_bool('resume', False, 'Continue the run in --run_dir from its last checkpoint.')
@@ -127,7 +128,8 @@ def main(argv):
                     explore_expansions=_EXPLORE_EXPANSIONS.value,
                     clone=dict(episodes=_CLONE_EPISODES.value, epochs=_CLONE_EPOCHS.value,
                                learning_rate=_CLONE_LEARNING_RATE.value,
-                               action_noise=_CLONE_ACTION_NOISE.value),
+                               action_noise=_CLONE_ACTION_NOISE.value,
+                               sgs_fraction=_CLONE_SGS_FRACTION.value),
                     observations=list(_OBSERVATIONS.value), num_steps=_NUM_STEPS.value,
                     num_workers=_NUM_WORKERS.value, ppo=dataclasses.asdict(config))
     saved = None
@@ -162,6 +164,8 @@ def main(argv):
     fail(f'--novelty_cost must be >= 0 (0 turns the bonus off), got {config.novelty_cost}')
   if config.noise_exponent < 0:
     fail(f'--noise_exponent must be >= 0 (0 white, 1 pink), got {config.noise_exponent}')
+  if not 0.0 <= settings.get('clone', {}).get('sgs_fraction', 0.0) <= 1.0:
+    fail(f'--clone_sgs_fraction must be in [0, 1], got {settings["clone"]["sgs_fraction"]}')
   if batch_size % config.num_minibatches:
     fail(f'workers x unroll_length ({batch_size}) must divide into '
          f'{config.num_minibatches} minibatches')
@@ -206,14 +210,19 @@ def main(argv):
   elif settings.get('clone', {}).get('episodes'):
     from agents.ppo import cloning  # pylint: disable=g-import-not-at-top
     clone = settings['clone']
+    from_sgs = round(clone['episodes'] * clone.get('sgs_fraction', 0.0))
+    parts = []
     try:
-      demonstrations = cloning.scripted_gait_demonstrations(
-          settings['task'], loading.task_kwargs(
-              settings, 'fixed', log_observables=config.privileged_value),
-          config, clone['episodes'], clone['action_noise'],
-          settings['seed'])
+      for offset, (init, episodes) in enumerate(
+          (('fixed', clone['episodes'] - from_sgs), ('sgs', from_sgs))):
+        if episodes:
+          parts.append(cloning.scripted_gait_demonstrations(
+              settings['task'], loading.task_kwargs(
+                  settings, init, log_observables=config.privileged_value),
+              config, episodes, clone['action_noise'], settings['seed'] + offset))
     except ValueError as e:
       fail(f'cannot imitate the scripted gait: {e}')
+    demonstrations = [np.concatenate(arrays) for arrays in zip(*parts)]
     loss = learner.imitate(*demonstrations, num_epochs=clone['epochs'],
                            learning_rate=clone['learning_rate'])
     print(f'Imitated {len(demonstrations[0]):,} steps of the scripted gait: '

@@ -29,7 +29,7 @@ class ScriptedGait:
   """A policy (timestep -> action) that finger-gaits the object about z."""
 
   def __init__(self, env, stroke=0.7, speed=0.035, lift=0.012, press=0.1,
-               groups=GROUPS):
+               groups=GROUPS, recentre=0.0):
     """Builds the controller for one environment.
 
     Args:
@@ -39,6 +39,11 @@ class ScriptedGait:
       lift: how far (m) a fingertip moves out of contact to go back.
       press: the fraction of the touching distance a fingertip presses in.
       groups: the fingers moved back together, in order.
+      recentre: 0 plays the gait about the grasp centre, open loop. Above 0,
+        every step centres the fingertip targets on the object where it is,
+        moved this fraction of the way back to the grasp centre: the gait then
+        follows an object that a grasp of Stable Grasp Sampling holds off
+        centre, and brings it back (privileged: it reads the object's position).
     """
     if not np.allclose(env.task.axis, (0.0, 0.0, 1.0)):
       raise ValueError(f'The scripted gait turns objects about z; the task axis is '
@@ -46,6 +51,7 @@ class ScriptedGait:
     self._env = env
     self._stroke, self._speed, self._lift, self._press = stroke, speed, lift, press
     self._groups = [list(group) for group in groups]
+    self._recentre = recentre
     self._plan = None
 
   def __call__(self, timestep):
@@ -68,10 +74,21 @@ class ScriptedGait:
     pressed, lifted = (1.0 - self._press) * touching, touching + self._lift
     radius = pressed.copy()
 
+    obj = physics.bind(task.object.geom)
+
+    def joint_targets():
+      middle = centre
+      if self._recentre:
+        held = (obj.xpos - frame_pos) @ frame_rot
+        middle = held + self._recentre * (centre - held)
+      targets = middle + radius[:, None] * initializers.directions(azimuth)
+      return ik.solve(frame_pos + targets @ frame_rot.T)
+
     def drive(steps):
-      targets = centre + radius[:, None] * initializers.directions(azimuth)
-      joints = ik.solve(frame_pos + targets @ frame_rot.T)
+      joints = joint_targets()
       for _ in range(steps):
+        if self._recentre:
+          joints = joint_targets()
         yield np.clip((joints - hand.joint_setpoints(physics)) / task.action_scale,
                       -1.0, 1.0)
 
@@ -89,13 +106,14 @@ class ScriptedGait:
         yield from drive(5)
 
 
-def noisy_episodes(env, episodes, action_noise, rng):
+def noisy_episodes(env, episodes, action_noise, rng, **gait_options):
   """Runs `episodes` of the gait with Gaussian noise on its actions (so they also show recoveries).
 
   Yields (timestep, action) once each noisy action is taken: the timestep the
   gait chose at and its own action; the environment is in the state after.
+  `gait_options` are `ScriptedGait`'s.
   """
-  gait = ScriptedGait(env)
+  gait = ScriptedGait(env, **gait_options)
   for _ in range(episodes):
     timestep = env.reset()
     while not timestep.last():

@@ -118,7 +118,8 @@ def test_a_run_can_start_from_an_imitation_of_the_scripted_gait(tmp_path):
   # One 30 s episode, held by the gait to the end.
   assert re.search(r'Imitated 60\d steps of the scripted gait', result.stderr)
   clone = json.loads((run_dir / 'config.json').read_text())['clone']
-  assert clone == dict(episodes=1, epochs=2, learning_rate=1e-3, action_noise=0.1)
+  assert clone == dict(episodes=1, epochs=2, learning_rate=1e-3, action_noise=0.1,
+                       sgs_fraction=0.0)
   cube = run('run_ppo.py', '--task', 'gait_cube_z', '--num_steps', '512', '--num_workers', '1',
              '--run_dir', str(tmp_path / 'cube'), '--clone_episodes', '1', *TINY)
   _one_line_error(cube, 'cannot imitate the scripted gait', 'not the cube')
@@ -142,6 +143,8 @@ def test_bad_input_gives_one_line_errors(tmp_path):
                   '--noise_exponent must be >= 0')
   _one_line_error(run('run_ppo.py', '--novelty_cost', '-0.1', '--run_dir', str(tmp_path / 'd')),
                   '--novelty_cost must be >= 0')
+  _one_line_error(run('run_ppo.py', '--clone_sgs_fraction', '1.5', '--run_dir',
+                      str(tmp_path / 'e')), '--clone_sgs_fraction must be in [0, 1], got 1.5')
   _one_line_error(run('run_ppo.py', '--resume', '--run_dir', str(tmp_path / 'missing')),
                   'no config.json')
   _one_line_error(run('evaluate.py', '--run', str(tmp_path / 'missing')), 'no run directory')

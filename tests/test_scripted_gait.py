@@ -32,3 +32,23 @@ def test_the_scripted_gait_turns_round_objects_a_full_turn_in_an_episode(make_en
 def test_the_scripted_gait_is_about_z_only(make_env):
   with pytest.raises(ValueError, match='about z'):
     scripted_gait.ScriptedGait(make_env('gait_sphere_x', init='fixed'))
+
+
+def _held_episodes(env, policy, episodes):
+  held = []
+  for _ in range(episodes):
+    timestep = env.reset()
+    while not timestep.last():
+      timestep = env.step(policy(timestep))
+    held.append(not env.summary()['dropped'])
+  return held
+
+
+def test_the_gait_that_follows_the_object_takes_over_sgs_grasps(make_env):
+  # SGS holds the sphere off centre by three to five fingertips, at their own
+  # azimuths: the open-loop gait, made for the fixed grasp, drops it.
+  env = metrics.PhysicalMetrics(make_env('gait_sphere_z', init='sgs', random=0))
+  following = _held_episodes(env, scripted_gait.ScriptedGait(env, recentre=0.5), 12)
+  open_loop = _held_episodes(env, scripted_gait.ScriptedGait(env), 12)
+  assert sum(following) >= 4, following  # 6 of 12 when written.
+  assert sum(open_loop) <= 1, open_loop  # None when written.
