@@ -6,7 +6,7 @@ never finding a gait, or not keeping one it has. The scripted gait
 own observations only, on episodes whose actions carry Gaussian noise so that
 it also sees how to recover (DART). Episodes from the fixed grasp show the gait;
 episodes from SGS grasps, played with the gait that follows the object
-(`SGS_RECENTRE`), also show how to take hold of a grasp of three or four
+(`SGS_GAIT`), also show how to take hold of a grasp of three or four
 fingertips first. Of those, only episodes the gait holds to the end are kept.
 """
 
@@ -18,10 +18,12 @@ from dmgait import initializers
 from dmgait import scripted_gait
 from dmgait import suite
 
-# How far the gait draws an off-centre object back to the grasp centre each
-# step from SGS grasps. Measured on 20 SGS starts (seed 2000, no noise):
-# 0.5 held 70 %, 0.2 none, 0.8 30 %, and the open-loop gait (0) none.
-SGS_RECENTRE = 0.5
+# The gait from SGS grasps: how far it draws an off-centre object back to the
+# grasp centre each step, and for how many steps at the start the fingertips
+# that touch hold still while the others come in. Measured on 20 SGS starts
+# (seed 2000, no noise): the open-loop gait held none, recentring by 0.5 held
+# 10 (0.6: 14), with a take-over of 20 steps as well 16 (10 steps: 11, 30: 12).
+SGS_GAIT = dict(recentre=0.5, take_over=20)
 # Episodes tried per episode kept from SGS grasps, at most.
 _MAX_TRIES = 5
 
@@ -44,7 +46,7 @@ def scripted_gait_demonstrations(task, task_kwargs, config, episodes, action_noi
     episode = [(acting.flatten(timestep.observation, keys), action)
                for timestep, action in scripted_gait.noisy_episodes(
                    env, 1, action_noise, rng,
-                   recentre=SGS_RECENTRE if from_sgs else 0.0)]
+                   **(SGS_GAIT if from_sgs else {}))]
     if from_sgs and env.task.grasp_state.dropped:
       continue
     observations += [o for o, _ in episode]
