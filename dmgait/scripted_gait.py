@@ -29,7 +29,7 @@ class ScriptedGait:
   """A policy (timestep -> action) that finger-gaits the object about z."""
 
   def __init__(self, env, stroke=0.7, speed=0.035, lift=0.012, press=0.1,
-               groups=GROUPS, recentre=0.0, take_over=0):
+               groups=GROUPS, recentre=0.0):
     """Builds the controller for one environment.
 
     Args:
@@ -52,7 +52,6 @@ class ScriptedGait:
     self._stroke, self._speed, self._lift, self._press = stroke, speed, lift, press
     self._groups = [list(group) for group in groups]
     self._recentre = recentre
-    self._take_over = int(take_over)
     self._plan = None
 
   def __call__(self, timestep):
@@ -93,13 +92,6 @@ class ScriptedGait:
         yield np.clip((joints - hand.joint_setpoints(physics)) / task.action_scale,
                       -1.0, 1.0)
 
-    if self._take_over:  # Hold with the fingertips that touch; bring in the rest.
-      holding = np.repeat(task.grasp_state.fingertips_touching, 3)
-      for _ in range(self._take_over):
-        joints = joint_targets()
-        joints[holding] = hand.joint_setpoints(physics)[holding]
-        yield np.clip((joints - hand.joint_setpoints(physics)) / task.action_scale,
-                      -1.0, 1.0)
     yield from drive(10)
     while True:
       for _ in range(round(self._stroke / self._speed)):

@@ -28,7 +28,7 @@ def test_demonstrations_are_whole_held_episodes_of_policy_inputs(init):
 
 
 def test_too_few_held_episodes_is_a_clear_error(monkeypatch):
-  monkeypatch.setattr(cloning, 'SGS_GAIT', {})  # The open-loop gait drops SGS grasps.
+  monkeypatch.setattr(cloning, 'SGS_RECENTRE', 0.0)  # The open-loop gait drops SGS grasps.
   monkeypatch.setattr(cloning, '_MAX_TRIES', 1)
   with pytest.raises(ValueError, match=r'held only \d of \d+ episodes from sgs grasps'):
     cloning.scripted_gait_demonstrations(

@@ -52,20 +52,3 @@ def test_the_gait_that_follows_the_object_takes_over_sgs_grasps(make_env):
   open_loop = _held_episodes(env, scripted_gait.ScriptedGait(env), 12)
   assert sum(following) >= 4, following  # 6 of 12 when written.
   assert sum(open_loop) <= 1, open_loop  # None when written.
-
-
-def test_a_take_over_holds_with_the_fingertips_that_touch(make_env):
-  env = make_env('gait_sphere_z', init='sgs', random=0)
-  policy = scripted_gait.ScriptedGait(env, recentre=0.5, take_over=5)
-  timestep = env.reset()
-  touching = env.task.grasp_state.fingertips_touching.copy()
-  assert 3 <= touching.sum() < 5  # A grasp the fifth fingertip has to join.
-  moves = []
-  for _ in range(6):
-    action = policy(timestep)
-    moves.append(action.reshape(5, 3))
-    timestep = env.step(action)
-  for move in moves[:5]:
-    assert np.all(move[touching] == 0.0)
-    assert np.abs(move[~touching]).max() > 0.0
-  assert np.abs(moves[5][touching]).max() > 0.0  # Then every finger goes to the gait.

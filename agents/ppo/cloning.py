@@ -6,7 +6,7 @@ never finding a gait, or not keeping one it has. The scripted gait
 own observations only, on episodes whose actions carry Gaussian noise so that
 it also sees how to recover (DART). Episodes from the fixed grasp show the gait;
 episodes from SGS grasps, played with the gait that follows the object
-(`SGS_GAIT`), also show how to take hold of a grasp of three or four
+(`SGS_RECENTRE`), also show how to take hold of a grasp of three or four
 fingertips first. Of those, only episodes the gait holds to the end are kept.
 """
 
@@ -18,12 +18,11 @@ from dmgait import initializers
 from dmgait import scripted_gait
 from dmgait import suite
 
-# The gait from SGS grasps: how far it draws an off-centre object back to the
-# grasp centre each step, and for how many steps at the start the fingertips
-# that touch hold still while the others come in. Measured on 20 SGS starts
-# (seed 2000, no noise): the open-loop gait held none, recentring by 0.5 held
-# 10 (0.6: 14), with a take-over of 20 steps as well 16 (10 steps: 11, 30: 12).
-SGS_GAIT = dict(recentre=0.5, take_over=20)
+# How far the gait draws an off-centre object back to the grasp centre each
+# step from SGS grasps. Measured without noise, of 10 SGS starts (seed 1000):
+# 0.5 held 9, 0.35 and 0.65 held 7, 0.8 held 3, 0.2 and the open-loop gait (0)
+# none; of 20 (seed 2000): 0.5 held 10, 0.6 held 14, the open-loop gait none.
+SGS_RECENTRE = 0.5
 # Episodes tried per episode kept from SGS grasps, at most.
 _MAX_TRIES = 5
 
@@ -46,7 +45,7 @@ def scripted_gait_demonstrations(task, task_kwargs, config, episodes, action_noi
     episode = [(acting.flatten(timestep.observation, keys), action)
                for timestep, action in scripted_gait.noisy_episodes(
                    env, 1, action_noise, rng,
-                   **(SGS_GAIT if from_sgs else {}))]
+                   recentre=SGS_RECENTRE if from_sgs else 0.0)]
     if from_sgs and env.task.grasp_state.dropped:
       continue
     observations += [o for o, _ in episode]
