@@ -1,4 +1,4 @@
-"""The demonstrations of the warm start: the scripted gait's clean actions on the policy's inputs."""
+"""The warm start's demonstrations: the scripted gait's clean actions on the policy's inputs."""
 
 import numpy as np
 import pytest
@@ -14,7 +14,9 @@ STEPS = 601  # A whole 30 s episode (601 control steps, as in test_run_ppo.py).
 
 @pytest.mark.parametrize('init', ['fixed', 'sgs'])
 def test_demonstrations_are_whole_held_episodes_of_policy_inputs(init):
-  task_kwargs = dict(init=init, bank_size=conftest.BANK_SIZE) if init == 'sgs' else dict(init=init)
+  task_kwargs = dict(init=init)
+  if init == 'sgs':
+    task_kwargs['bank_size'] = conftest.BANK_SIZE
   observations, actions = cloning.scripted_gait_demonstrations(
       'gait_sphere_z', task_kwargs, config_module.PPOConfig(), 1, 0.1, seed=0)
   env = suite.load('hand', 'gait_sphere_z', task_kwargs=task_kwargs)
@@ -32,4 +34,5 @@ def test_too_few_held_episodes_is_a_clear_error(monkeypatch):
   monkeypatch.setattr(cloning, '_MAX_TRIES', 1)
   with pytest.raises(ValueError, match=r'held only \d of \d+ episodes from sgs grasps'):
     cloning.scripted_gait_demonstrations(
-        'gait_sphere_z', dict(init='sgs', bank_size=conftest.BANK_SIZE), config_module.PPOConfig(), 3, 0.1, seed=1)
+        'gait_sphere_z', dict(init='sgs', bank_size=conftest.BANK_SIZE),
+        config_module.PPOConfig(), 3, 0.1, seed=1)
