@@ -210,11 +210,11 @@ def main(argv):
   elif settings.get('clone', {}).get('episodes'):
     from agents.ppo import cloning  # pylint: disable=g-import-not-at-top
     clone = settings['clone']
-    from_sgs = round(clone['episodes'] * clone.get('sgs_fraction', 0.0))
+    sgs_episodes = round(clone['episodes'] * clone.get('sgs_fraction', 0.0))
     parts = []
     try:
       for offset, (init, episodes) in enumerate(
-          (('fixed', clone['episodes'] - from_sgs), ('sgs', from_sgs))):
+          (('fixed', clone['episodes'] - sgs_episodes), ('sgs', sgs_episodes))):
         if episodes:
           parts.append(cloning.scripted_gait_demonstrations(
               settings['task'], loading.task_kwargs(

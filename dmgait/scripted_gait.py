@@ -85,9 +85,9 @@ class ScriptedGait:
       return ik.solve(frame_pos + targets @ frame_rot.T)
 
     def drive(steps):
-      joints = joint_targets()
+      joints = None
       for _ in range(steps):
-        if self._recentre:
+        if joints is None or self._recentre:  # Solved once, or every step.
           joints = joint_targets()
         yield np.clip((joints - hand.joint_setpoints(physics)) / task.action_scale,
                       -1.0, 1.0)
