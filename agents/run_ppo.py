@@ -29,6 +29,7 @@ from agents.ppo import checkpoints
 from agents.ppo import config as config_module
 from agents.ppo import run_logs
 from dmgait import atomic
+from dmgait import task as task_module
 
 _DEFAULTS = config_module.PPOConfig()
 
@@ -49,6 +50,7 @@ _CLONE_EPOCHS = flags.DEFINE_integer('clone_epochs', 20, 'Passes of behaviour cl
 _CLONE_LEARNING_RATE = flags.DEFINE_float('clone_learning_rate', 1e-3, 'Adam step size of behaviour cloning.')
 _CLONE_ACTION_NOISE = flags.DEFINE_float('clone_action_noise', 0.1, 'Std of the noise on the scripted gait\'s actions while it is recorded.')
 _CLONE_SGS_FRACTION = flags.DEFINE_float('clone_sgs_fraction', 0.0, 'Share of those episodes that start from SGS grasps, played by the gait that follows the object (held episodes only), instead of the fixed grasp: they show how to take hold first.')
+_ACTION_SCALE = flags.DEFINE_float('action_scale', task_module.ACTION_SCALE, 'Set-point change (rad) per control step at action 1 (the task\'s default: 1 rad/s).')
 _DROP_PENALTY = flags.DEFINE_float('drop_penalty', 50.0, 'Reward lost on the step that drops the object (0: the paper\'s eq. 2 alone; see README).')
 _RUN_DIR = flags.DEFINE_string('run_dir', None, 'Where the run lives; default runs/<task>.')
 _RESUME = flags.DEFINE_bool('resume', False, 'Continue the run in --run_dir from its last checkpoint.')
@@ -122,7 +124,8 @@ def main(argv):
       fail(f'{run_dir} already holds a run; pass --resume or another --run_dir')
     config = flag_config()
     settings = dict(task=_TASK.value, init=_INIT.value, seed=_SEED.value,
-                    drop_penalty=_DROP_PENALTY.value, sgs_sector_deg=_SGS_SECTOR.value,
+                    drop_penalty=_DROP_PENALTY.value, action_scale=_ACTION_SCALE.value,
+                    sgs_sector_deg=_SGS_SECTOR.value,
                     gait_fraction=_GAIT_FRACTION.value,
                     explored_fraction=_EXPLORED_FRACTION.value,
                     explore_expansions=_EXPLORE_EXPANSIONS.value,

@@ -88,6 +88,8 @@ class Gait(composer.Task):
           f'allowed: any non-empty subset of {", ".join(OBSERVATION_COMPONENTS)}.')
     if drop_penalty < 0:
       raise ValueError(f'drop_penalty must be >= 0, got {drop_penalty}.')
+    if not action_scale > 0:
+      raise ValueError(f'action_scale must be > 0 (rad per control step), got {action_scale}.')
     if perturbation_force < 0 or perturbation_rate <= 0:
       raise ValueError('perturbation_force must be >= 0 and perturbation_rate > 0, '
                        f'got {perturbation_force} and {perturbation_rate}.')

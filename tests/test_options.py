@@ -45,6 +45,10 @@ from dmgait import task as task_module
      'sphere, cylinder about z only; got the cube'),
     (lambda: suite.load('hand', 'gait_sphere_x', task_kwargs={'gait_fraction': 0.5}),
      'about z only; got the sphere about'),
+    (lambda: suite.load('hand', 'gait_sphere_z', task_kwargs={'action_scale': 0.0}),
+     r'action_scale must be > 0 \(rad per control step\), got 0.0'),
+    (lambda: suite.load('hand', 'gait_sphere_z', task_kwargs={'action_scale': float('nan')}),
+     'action_scale must be > 0'),
 ])
 def test_bad_options_say_what_is_allowed(call, message):
   with pytest.raises(ValueError, match=message):

@@ -91,20 +91,23 @@ def test_a_run_with_a_privileged_value_trains_and_evaluates(tmp_path):
   assert 'rotation_rad_median' in json.loads(result.stdout.strip().splitlines()[-1])
 
 
-def test_a_run_with_wide_sectors_gait_and_explored_starts_trains_and_evaluates_from_sgs(
+def test_a_run_with_wide_sectors_gait_explored_starts_and_an_action_scale_evaluates_as_trained(
     tmp_path):
   run_dir = tmp_path / 'run'
   result = run('run_ppo.py', '--num_steps', '512', '--num_workers', '1', '--run_dir',
                str(run_dir), '--sgs_sector', '72', '--gait_fraction', '0.5',
-               '--explored_fraction', '0.25', '--explore_expansions', '50', *TINY)
+               '--explored_fraction', '0.25', '--explore_expansions', '50',
+               '--action_scale', '0.04', *TINY)
   assert result.returncode == 0, result.stderr[-3000:]
   settings = json.loads((run_dir / 'config.json').read_text())
   assert settings['sgs_sector_deg'] == 72 and settings['gait_fraction'] == 0.5
   assert settings['explored_fraction'] == 0.25 and settings['explore_expansions'] == 50
-  # Evaluation starts from the run's SGS, never from the gait's or the search's states.
+  # Evaluation starts from the run's SGS, never from the gait's or the search's states,
+  # with the run's action bound.
   assert loading.task_kwargs(settings) == dict(
       init='sgs', observations=tuple(settings['observations']),
-      drop_penalty=settings['drop_penalty'], sector=pytest.approx(np.deg2rad(72)))
+      drop_penalty=settings['drop_penalty'], action_scale=0.04,
+      sector=pytest.approx(np.deg2rad(72)))
   assert 'sector' not in loading.task_kwargs(settings, 'fixed')
   result = run('evaluate.py', '--run', str(run_dir), '--episodes', '1', '--json')
   assert result.returncode == 0, result.stderr[-3000:]
@@ -145,6 +148,8 @@ def test_bad_input_gives_one_line_errors(tmp_path):
                   '--novelty_cost must be >= 0')
   _one_line_error(run('run_ppo.py', '--clone_sgs_fraction', '1.5', '--run_dir',
                       str(tmp_path / 'e')), '--clone_sgs_fraction must be in [0, 1], got 1.5')
+  _one_line_error(run('run_ppo.py', '--action_scale', '0', '--run_dir', str(tmp_path / 'f')),
+                  'action_scale must be > 0')
   _one_line_error(run('run_ppo.py', '--resume', '--run_dir', str(tmp_path / 'missing')),
                   'no config.json')
   _one_line_error(run('evaluate.py', '--run', str(tmp_path / 'missing')), 'no run directory')

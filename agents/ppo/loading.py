@@ -25,6 +25,8 @@ def task_kwargs(settings, init=None, **overrides):
   init = init or settings['init']
   kwargs = dict(init=init, observations=tuple(settings['observations']),
                 drop_penalty=settings.get('drop_penalty', 0.0))
+  if 'action_scale' in settings:  # Older runs used the default.
+    kwargs['action_scale'] = settings['action_scale']
   if init == 'sgs' and 'sgs_sector_deg' in settings:  # Older runs used the default.
     kwargs['sector'] = math.radians(settings['sgs_sector_deg'])
   return dict(kwargs, **overrides)
