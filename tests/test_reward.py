@@ -4,6 +4,8 @@ import mujoco
 import numpy as np
 import pytest
 
+from dmgait import metrics
+from dmgait import scripted_gait
 from dmgait import task as task_module
 
 
@@ -142,3 +144,22 @@ def test_any_unit_axis(grasp_cache):
   with pytest.raises(ValueError, match='non-zero 3-vector'):
     hand.gait('sphere', (0.0, 0.0, 0.0))
   env.close()
+
+
+def test_the_rewarded_spin_follows_each_step_of_a_gait(make_env):
+  # The reward reads w once a control step, at its end; while the scripted gait
+  # strokes and regrasps, that sample rises and falls with the step's own turn
+  # (from the object's orientations) and under-counts it a little, as the
+  # fingers move the object mostly early in a step.
+  env = metrics.PhysicalMetrics(make_env('gait_sphere_z', init='fixed', log_observables=True))
+  gait = scripted_gait.ScriptedGait(env)
+  timestep = env.reset()
+  spins, turns = [], []
+  for _ in range(300):  # 15 s: strokes and regrasps.
+    before = env.rotation
+    timestep = env.step(gait(timestep))
+    spins.append(float(timestep.observation['angular_velocity_about_axis']))
+    turns.append((env.rotation - before) / env.control_timestep())
+  assert not env.summary()['dropped'] and sum(turns) > 0
+  assert np.corrcoef(spins, turns)[0, 1] > 0.95
+  assert 0.6 < sum(spins) / sum(turns) < 1.0
