@@ -80,12 +80,14 @@ def test_evaluate_prints_physical_metrics_as_json(tmp_path):
   assert sum(report['contacts_histogram']) == pytest.approx(1.0, abs=1e-3)
 
 
-def test_a_run_with_a_privileged_value_trains_and_evaluates(tmp_path):
+def test_a_run_with_a_privileged_value_and_a_finger_shared_policy_trains_and_evaluates(
+    tmp_path):
   run_dir = tmp_path / 'run'
   result = run('run_ppo.py', '--num_steps', '512', '--num_workers', '1', '--run_dir',
-               str(run_dir), '--privileged_value', *TINY)
+               str(run_dir), '--privileged_value', '--finger_shared', *TINY)
   assert result.returncode == 0, result.stderr[-3000:]
-  assert json.loads((run_dir / 'config.json').read_text())['ppo']['privileged_value']
+  ppo = json.loads((run_dir / 'config.json').read_text())['ppo']
+  assert ppo['privileged_value'] and ppo['finger_shared']
   result = run('evaluate.py', '--run', str(run_dir), '--episodes', '1', '--json')
   assert result.returncode == 0, result.stderr[-3000:]
   assert 'rotation_rad_median' in json.loads(result.stdout.strip().splitlines()[-1])
@@ -150,6 +152,8 @@ def test_bad_input_gives_one_line_errors(tmp_path):
                       str(tmp_path / 'e')), '--clone_sgs_fraction must be in [0, 1], got 1.5')
   _one_line_error(run('run_ppo.py', '--action_scale', '0', '--run_dir', str(tmp_path / 'f')),
                   'action_scale must be > 0')
+  _one_line_error(run('run_ppo.py', '--task', 'gait_sphere_x', '--finger_shared', '--run_dir',
+                      str(tmp_path / 'g')), '--finger_shared needs a z-axis task')
   _one_line_error(run('run_ppo.py', '--resume', '--run_dir', str(tmp_path / 'missing')),
                   'no config.json')
   _one_line_error(run('evaluate.py', '--run', str(tmp_path / 'missing')), 'no run directory')

@@ -10,13 +10,22 @@ learner's GAE can treat every episode end alike.
 from acme import core
 import numpy as np
 
+from agents.ppo import fingers
 from agents.ppo import networks
 from agents.ppo import noise
 
 
-def flatten(observation, keys):
-  """The policy's input: the named observations, flattened and concatenated."""
-  return np.concatenate([np.ravel(observation[k]) for k in keys])
+def flatten(observation, keys, finger_shared=False):
+  """The networks' input: the named observations, flattened and concatenated.
+
+  With `finger_shared` the hand's observations come finger by finger, each in
+  its finger's frame (`agents/ppo/fingers.py`); privileged ones follow as they are.
+  """
+  if not finger_shared:
+    return np.concatenate([np.ravel(observation[k]) for k in keys])
+  hand = [k for k in keys if k.startswith('hand/')]
+  return np.concatenate([fingers.finger_rows(observation, hand).ravel()] +
+                        [np.ravel(observation[k]) for k in keys if k not in hand])
 
 
 class PPOActor(core.Actor):
@@ -50,10 +59,13 @@ class PPOActor(core.Actor):
 
   def _normalized(self, observation):
     return self._statistics.normalize(
-        flatten(observation, self._keys), self._config.observation_clip)
+        self._flatten(observation), self._config.observation_clip)
+
+  def _flatten(self, observation):
+    return flatten(observation, self._keys, self._config.finger_shared)
 
   def select_action(self, observation):
-    flat = flatten(observation, self._keys)
+    flat = self._flatten(observation)
     normalized = self._statistics.normalize(flat, self._config.observation_clip)
     mean = self._policy.mean(normalized)
     if self._deterministic:
@@ -98,6 +110,6 @@ class PPOActor(core.Actor):
     del wait  # Variables are always fetched synchronously.
     params, self._statistics, self._return_statistics = self._source.get_variables(
         ['params', 'observation_statistics', 'return_statistics'])
-    self._policy = networks.NumpyPolicy(params)
+    self._policy = networks.NumpyPolicy(params, self._config.finger_shared)
     if self._deterministic:  # Acting alone needs only the policy's inputs.
       self._statistics = self._statistics.head(self._policy.input_size)

@@ -42,7 +42,7 @@ def scripted_gait_demonstrations(task, task_kwargs, config, episodes, action_noi
   rng = np.random.RandomState(seed)
   observations, actions, kept = [], [], 0
   for tries in range(1, (_MAX_TRIES if from_sgs else 1) * episodes + 1):
-    episode = [(acting.flatten(timestep.observation, keys), action)
+    episode = [(acting.flatten(timestep.observation, keys, config.finger_shared), action)
                for timestep, action in scripted_gait.noisy_episodes(
                    env, 1, action_noise, rng,
                    recentre=SGS_RECENTRE if from_sgs else 0.0)]

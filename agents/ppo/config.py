@@ -23,6 +23,10 @@ class PPOConfig:
     normalize_values: learn the value of returns standardised by running
       statistics (the value head's output is de-normalised for GAE).
     hidden_sizes: widths of the policy's and the value's MLP layers.
+    finger_shared: one policy MLP for all five fingers, each finger's actions
+      from its own view of the hand in its own frame (`agents/ppo/fingers.py`):
+      the z-axis tasks' symmetry under a turn of 72 degrees, built in, so that a
+      move one finger learns every finger knows. z-axis tasks only.
     initial_log_std: the policy's initial log standard deviation.
     noise_exponent: beta of the action noise's 1/f^beta power spectrum: 0 is
       PPO's usual white noise; above 0 the noise of each joint keeps its
@@ -58,6 +62,7 @@ class PPOConfig:
   normalize_advantages: bool = True
   normalize_values: bool = False
   hidden_sizes: tuple = (256, 256)
+  finger_shared: bool = False
   initial_log_std: float = -1.0
   noise_exponent: float = 0.0
   observation_clip: float = 10.0

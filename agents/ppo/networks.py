@@ -9,6 +9,8 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
+from agents.ppo import fingers
+
 
 @dataclasses.dataclass(frozen=True)
 class PPONetworks:
@@ -16,23 +18,33 @@ class PPONetworks:
   apply: Callable  # (params, observation) -> (distrax distribution, value)
 
 
-def make_networks(action_size, hidden_sizes, initial_log_std, policy_input_size=None):
+def make_networks(action_size, hidden_sizes, initial_log_std, policy_input_size=None,
+                  finger_shared=False):
   """Separate policy and value MLPs; the policy's log std is state-independent.
 
   The policy reads the first `policy_input_size` observation entries (all when
-  None); the value reads all of them, privileged ones included.
+  None); the value reads all of them, privileged ones included. With
+  `finger_shared` the policy's entries are the fingers' rows and one MLP gives
+  each finger's actions from its view (`agents/ppo/fingers.py`), with one log
+  std per joint of a finger.
   """
+  shared = fingers.NUM_FINGERS if finger_shared else 1
 
   def forward(observation):
+    policy_input = observation[..., :policy_input_size]
+    if finger_shared:
+      rows = policy_input.reshape(policy_input.shape[:-1] + (shared, -1))
+      policy_input = fingers.views(rows, jnp)
     torso = hk.nets.MLP(list(hidden_sizes), activation=jax.nn.elu,
-                        activate_final=True, name='policy_torso')(
-                            observation[..., :policy_input_size])
+                        activate_final=True, name='policy_torso')(policy_input)
     # A near-zero initial mean: the untrained policy holds the grasp and
     # explores around it, instead of drifting every joint one way.
-    mean = hk.Linear(action_size, w_init=hk.initializers.VarianceScaling(1e-4),
+    mean = hk.Linear(action_size // shared, w_init=hk.initializers.VarianceScaling(1e-4),
                      name='policy_head')(torso)
-    log_std = hk.get_parameter(
-        'log_std', (action_size,), init=hk.initializers.Constant(initial_log_std))
+    mean = mean.reshape(mean.shape[:-2] + (action_size,)) if finger_shared else mean
+    log_std = jnp.tile(hk.get_parameter(
+        'log_std', (action_size // shared,),
+        init=hk.initializers.Constant(initial_log_std)), shared)
     value = hk.nets.MLP(list(hidden_sizes) + [1], activation=jax.nn.elu,
                         name='value')(observation)
     policy = distrax.MultivariateNormalDiag(mean, jnp.exp(log_std) * jnp.ones_like(mean))
@@ -62,7 +74,7 @@ class NumpyPolicy:
   `tests/test_ppo_learner.py` checks that both give the same outputs.
   """
 
-  def __init__(self, params):
+  def __init__(self, params, finger_shared=False):
     def layer(name):
       return (np.asarray(params[name]['w'], np.float64),
               np.asarray(params[name]['b'], np.float64))
@@ -72,15 +84,20 @@ class NumpyPolicy:
                      key=lambda k: int(k.rsplit('_', 1)[1]))
       return [layer(name) for name in names]
     self._torso = layers('policy_torso')
-    self.input_size = self._torso[0][0].shape[0]  # The policy's observation entries.
+    self._shared = fingers.NUM_FINGERS if finger_shared else 1
+    # The policy's observation entries (a finger's view holds all of them).
+    self.input_size = self._torso[0][0].shape[0]
     self._head = layer('policy_head')
     self._value = layers('value')
-    self.std = np.exp(np.asarray(params['~']['log_std'], np.float64))
+    self.std = np.tile(np.exp(np.asarray(params['~']['log_std'], np.float64)), self._shared)
     self._log_normalizer = -np.log(self.std).sum() - 0.5 * len(self.std) * np.log(2 * np.pi)
 
   def mean(self, observation):
-    return _mlp([self._head], _mlp(self._torso, observation[:self.input_size],
-                                   activate_final=True))
+    policy_input = observation[:self.input_size]
+    if self._shared > 1:
+      policy_input = fingers.views(policy_input.reshape(self._shared, -1))
+    return _mlp([self._head], _mlp(self._torso, policy_input,
+                                   activate_final=True)).reshape(-1)
 
   def value(self, observation):
     return float(_mlp(self._value, observation)[0])

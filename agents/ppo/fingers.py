@@ -1,0 +1,47 @@
+"""One policy for all five fingers: each finger acts on its own view of the hand.
+
+A z-axis task is symmetric under turning the hand by 72 degrees, which hands
+every finger's state to its neighbour. With `finger_shared` the policy's inputs
+are the fingers' observations row by row, each in its own finger's frame, and
+one MLP maps each finger's view (its own row, then its neighbours' in order
+round the hand) to that finger's three set-point changes. What one finger
+learns, a regrasp say, every finger then knows, and a turned state gets the
+turned action.
+"""
+
+import numpy as np
+
+from dmgait import hand
+
+NUM_FINGERS = hand.NUM_FINGERS
+# Observations that are vectors in the hand frame: turned into each finger's frame.
+VECTOR_KEYS = ('hand/fingertip_contact_normals', 'hand/fingertip_contact_positions')
+# The fingers' directions about the hand's z, as `xml/hand.xml` places them.
+AZIMUTHS = 2 * np.pi * np.arange(NUM_FINGERS) / NUM_FINGERS
+
+
+def _to_finger_frames():
+  c, s = np.cos(AZIMUTHS), np.sin(AZIMUTHS)
+  zero, one = np.zeros(NUM_FINGERS), np.ones(NUM_FINGERS)
+  # Rows of R_z(-azimuth): hand-frame vectors to the finger's frame.
+  return np.stack([np.stack([c, s, zero], -1), np.stack([-s, c, zero], -1),
+                   np.stack([zero, zero, one], -1)], -2)
+
+_TO_FINGER = _to_finger_frames()
+
+
+def finger_rows(observation, keys):
+  """(fingers, features): each finger's observations, its vectors in its own frame."""
+  rows = []
+  for key in keys:
+    block = np.asarray(observation[key], np.float64).reshape(NUM_FINGERS, -1)
+    if key in VECTOR_KEYS:
+      block = np.einsum('fij,fj->fi', _TO_FINGER, block)
+    rows.append(block)
+  return np.concatenate(rows, axis=1)
+
+
+def views(rows, xp=np):
+  """(..., fingers, fingers * features): finger i's row first, then i+1's, round the hand."""
+  turned = xp.stack([xp.roll(rows, -i, axis=-2) for i in range(NUM_FINGERS)], axis=-3)
+  return turned.reshape(turned.shape[:-2] + (-1,))

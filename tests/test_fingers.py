@@ -1,0 +1,74 @@
+"""The finger-shared policy: the hand's five-fold symmetry, built into its inputs and MLP."""
+
+import jax
+import numpy as np
+import pytest
+
+from agents.ppo import acting
+from agents.ppo import collection
+from agents.ppo import fingers
+from agents.ppo import networks
+from dmgait import suite
+
+KEYS = ('hand/fingertip_contact_forces', 'hand/fingertip_contact_normals',
+        'hand/fingertip_contact_positions', 'hand/joint_positions', 'hand/joint_setpoints')
+
+
+def _turned(observation):
+  """The observation of the hand turned by one finger: finger i's state is finger i+1's."""
+  step = fingers.AZIMUTHS[1]
+  turn = np.array([[np.cos(step), -np.sin(step), 0], [np.sin(step), np.cos(step), 0],
+                   [0, 0, 1]])
+  turned = {}
+  for key, value in observation.items():
+    block = np.roll(np.asarray(value).reshape(fingers.NUM_FINGERS, -1), 1, axis=0)
+    if key in fingers.VECTOR_KEYS:
+      block = block @ turn.T
+    turned[key] = block.reshape(np.shape(value))
+  return turned
+
+
+def test_the_azimuths_are_the_hands():
+  env = suite.load('hand', 'gait_sphere_z')
+  np.testing.assert_allclose(np.exp(1j * env.task.hand.finger_azimuths),
+                             np.exp(1j * fingers.AZIMUTHS), atol=1e-4)  # xml/hand.xml: 5 digits.
+  assert collection.observation_keys(env) == KEYS
+
+
+def test_every_finger_sees_the_fixed_grasp_alike():
+  # The fixed grasp presses the five fingertips on the sphere alike, so in
+  # each finger's own frame the five rows of observations are nearly the same.
+  env = suite.load('hand', 'gait_sphere_z', task_kwargs=dict(init='fixed'))
+  observation = env.reset().observation
+  assert all(np.asarray(observation['hand/fingertip_contact_forces']) > 0)
+  rows = fingers.finger_rows(observation, KEYS)
+  assert rows.shape == (5, 13)
+  spread = np.abs(rows - rows.mean(axis=0)).max(axis=0)
+  normals, positions = spread[1:4], spread[4:7]
+  assert normals.max() < 0.01 and positions.max() < 0.001, spread
+  assert spread[7:].max() < 0.01, spread  # q and q_d (rad).
+  # In the hand frame the same vectors point five ways.
+  hand_positions = np.asarray(observation['hand/fingertip_contact_positions']).reshape(5, 3)
+  assert np.abs(hand_positions - hand_positions.mean(axis=0)).max() > 0.03
+
+
+@pytest.mark.parametrize('finger_shared', [True, False])
+def test_a_turned_hand_gets_the_turned_action_only_from_the_shared_policy(finger_shared):
+  rng = np.random.RandomState(0)
+  observation = {key: rng.normal(size=n) for key, n in zip(KEYS, (5, 15, 15, 15, 15))}
+  nets = networks.make_networks(15, (32, 32), -1.0, finger_shared=finger_shared)
+  flat = acting.flatten(observation, KEYS, finger_shared)
+  params = nets.init(jax.random.PRNGKey(3), flat)
+  params = jax.tree.map(lambda p: p + 0.1 * np.random.RandomState(4).normal(size=p.shape),
+                        params)  # Move the head away from its near-zero start.
+  fast = networks.NumpyPolicy(params, finger_shared)
+  turned = acting.flatten(_turned(observation), KEYS, finger_shared)
+  means = [np.asarray(nets.apply(params, x)[0].loc) for x in (flat, turned)]
+  for x, mean in zip((flat, turned), means):  # numpy and haiku agree.
+    np.testing.assert_allclose(fast.mean(x), mean, rtol=1e-4, atol=1e-5)
+  finger_moved = np.roll(means[0].reshape(5, 3), 1, axis=0).ravel()
+  assert np.allclose(means[1], finger_moved, atol=1e-5) == finger_shared
+  if finger_shared:  # One log std per joint of a finger, the same for every finger.
+    assert params['~']['log_std'].shape == (3,)
+    np.testing.assert_allclose(fast.std.reshape(5, 3), np.exp(params['~']['log_std'])[None]
+                               * np.ones((5, 1)), rtol=1e-6)
