@@ -26,7 +26,8 @@ class PPOConfig:
     finger_shared: one policy MLP for all five fingers, each finger's actions
       from its own view of the hand in its own frame (`agents/ppo/fingers.py`):
       the z-axis tasks' symmetry under a turn of 72 degrees, built in, so that a
-      move one finger learns every finger knows. z-axis tasks only.
+      move one finger learns every finger knows. z-axis tasks only;
+      `agents/run_ppo.py` turns it on for them unless `--nofinger_shared`.
     initial_log_std: the policy's initial log standard deviation.
     noise_exponent: beta of the action noise's 1/f^beta power spectrum: 0 is
       PPO's usual white noise; above 0 the noise of each joint keeps its
