@@ -32,6 +32,7 @@ from dmgait import suite
 _TASK = flags.DEFINE_string('task', 'gait_sphere_z', 'Task to collect on.')
 _ITERATIONS = flags.DEFINE_integer('iterations', 5, 'Timed iterations per setting.')
 _UNROLL_LENGTH = flags.DEFINE_integer('unroll_length', 2048, 'Steps per worker per iteration.')
+_FINGER_SHARED = flags.DEFINE_bool('finger_shared', True, 'The finger-shared policy (run_ppo.py\'s default on z-axis tasks) or one MLP for the hand.')
 
 
 def measure(num_workers, config, task_kwargs):
@@ -43,7 +44,8 @@ def measure(num_workers, config, task_kwargs):
   probe.close()
   workers = [collection.RemoteWorker.remote(_TASK.value, task_kwargs, config, 0, i)
              for i in range(num_workers)]
-  nets = networks_module.make_networks(actions, config.hidden_sizes, config.initial_log_std)
+  nets = networks_module.make_networks(actions, config.hidden_sizes, config.initial_log_std,
+                                       finger_shared=config.finger_shared)
   learner = learning.PPOLearner(nets, config, size, seed=0, iterator=None)
   steps = seconds = learn = 0.0
   for iteration in range(_ITERATIONS.value + 1):
@@ -68,12 +70,14 @@ def main(argv):
   del argv  # Unused.
   ray.init(num_cpus=os.cpu_count(), include_dashboard=False, log_to_driver=False,
            logging_level='ERROR')
-  config = config_module.PPOConfig(unroll_length=_UNROLL_LENGTH.value)
+  config = config_module.PPOConfig(unroll_length=_UNROLL_LENGTH.value,
+                                   finger_shared=_FINGER_SHARED.value)
   task_kwargs = dict(drop_penalty=50.0)
   one, one_share = measure(1, config, task_kwargs)
   two, two_share = measure(2, config, task_kwargs)
   print(f'{_TASK.value}, {os.cpu_count()} CPUs, {_ITERATIONS.value} iterations of '
-        f'{config.unroll_length} steps per worker:')
+        f'{config.unroll_length} steps per worker, '
+        f'{"finger-shared policy" if config.finger_shared else "one MLP"}:')
   print(f'  1 worker : {one:7.0f} env steps/s, learner {one_share:.1%} of wall time')
   print(f'  2 workers: {two:7.0f} env steps/s, learner {two_share:.1%} of wall time')
   print(f'  2 workers / 1 worker = {two / one:.2f}')

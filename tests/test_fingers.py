@@ -52,23 +52,45 @@ def test_every_finger_sees_the_fixed_grasp_alike():
   assert np.abs(hand_positions - hand_positions.mean(axis=0)).max() > 0.03
 
 
-@pytest.mark.parametrize('finger_shared', [True, False])
-def test_a_turned_hand_gets_the_turned_action_only_from_the_shared_policy(finger_shared):
+def _policies(finger_shared, finger_index, observation):
+  """A policy with a head moved away from its near-zero start, in haiku and in numpy."""
+  nets = networks.make_networks(15, (32, 32), -1.0, finger_shared=finger_shared,
+                                finger_index=finger_index)
+  params = nets.init(jax.random.PRNGKey(3), acting.flatten(observation, KEYS, finger_shared))
+  params = jax.tree.map(lambda p: p + 0.1 * np.random.RandomState(4).normal(size=p.shape),
+                        params)
+  fast = networks.NumpyPolicy(params, finger_shared, finger_index)
+  assert fast.input_size == 65
+  return nets, params, fast
+
+
+@pytest.mark.parametrize('finger_shared,finger_index', [(True, False), (False, False),
+                                                        (True, True)])
+def test_a_turned_hand_gets_the_turned_action_only_from_the_symmetric_policy(
+    finger_shared, finger_index):
   rng = np.random.RandomState(0)
   observation = {key: rng.normal(size=n) for key, n in zip(KEYS, (5, 15, 15, 15, 15))}
-  nets = networks.make_networks(15, (32, 32), -1.0, finger_shared=finger_shared)
+  nets, params, fast = _policies(finger_shared, finger_index, observation)
   flat = acting.flatten(observation, KEYS, finger_shared)
-  params = nets.init(jax.random.PRNGKey(3), flat)
-  params = jax.tree.map(lambda p: p + 0.1 * np.random.RandomState(4).normal(size=p.shape),
-                        params)  # Move the head away from its near-zero start.
-  fast = networks.NumpyPolicy(params, finger_shared)
   turned = acting.flatten(_turned(observation), KEYS, finger_shared)
   means = [np.asarray(nets.apply(params, x)[0].loc) for x in (flat, turned)]
   for x, mean in zip((flat, turned), means):  # numpy and haiku agree.
     np.testing.assert_allclose(fast.mean(x), mean, rtol=1e-4, atol=1e-5)
   finger_moved = np.roll(means[0].reshape(5, 3), 1, axis=0).ravel()
-  assert np.allclose(means[1], finger_moved, atol=1e-5) == finger_shared
+  symmetric = finger_shared and not finger_index
+  assert np.allclose(means[1], finger_moved, atol=1e-5) == symmetric
   if finger_shared:  # One log std per joint of a finger, the same for every finger.
     assert params['~']['log_std'].shape == (3,)
     np.testing.assert_allclose(fast.std.reshape(5, 3), np.exp(params['~']['log_std'])[None]
                                * np.ones((5, 1)), rtol=1e-6)
+
+
+@pytest.mark.parametrize('finger_index', [False, True])
+def test_only_fingers_that_know_their_index_move_differently_in_a_symmetric_grasp(
+    finger_index):
+  env = suite.load('hand', 'gait_sphere_z', task_kwargs=dict(init='fixed'))
+  observation = {k: v for k, v in env.reset().observation.items() if k in KEYS}
+  _, _, fast = _policies(True, finger_index, observation)
+  actions = fast.mean(acting.flatten(observation, KEYS, True)).reshape(5, 3)
+  differ = np.abs(actions - actions.mean(axis=0)).max()
+  assert (differ > 1e-3) == finger_index, differ

@@ -110,6 +110,7 @@ class PPOActor(core.Actor):
     del wait  # Variables are always fetched synchronously.
     params, self._statistics, self._return_statistics = self._source.get_variables(
         ['params', 'observation_statistics', 'return_statistics'])
-    self._policy = networks.NumpyPolicy(params, self._config.finger_shared)
+    self._policy = networks.NumpyPolicy(params, self._config.finger_shared,
+                                         self._config.finger_index)
     if self._deterministic:  # Acting alone needs only the policy's inputs.
       self._statistics = self._statistics.head(self._policy.input_size)

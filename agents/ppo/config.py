@@ -28,6 +28,10 @@ class PPOConfig:
       the z-axis tasks' symmetry under a turn of 72 degrees, built in, so that a
       move one finger learns every finger knows. z-axis tasks only;
       `agents/run_ppo.py` turns it on for them unless `--nofinger_shared`.
+    finger_index: with `finger_shared`, each finger's view also carries the
+      finger's index, so that the fingers can take turns (move back in groups)
+      from a grasp that looks alike to all of them, where the symmetric policy
+      must move them alike; the symmetry is then learned, not built in.
     initial_log_std: the policy's initial log standard deviation.
     noise_exponent: beta of the action noise's 1/f^beta power spectrum: 0 is
       PPO's usual white noise; above 0 the noise of each joint keeps its
@@ -64,6 +68,7 @@ class PPOConfig:
   normalize_values: bool = False
   hidden_sizes: tuple = (256, 256)
   finger_shared: bool = False
+  finger_index: bool = False
   initial_log_std: float = -1.0
   noise_exponent: float = 0.0
   observation_clip: float = 10.0

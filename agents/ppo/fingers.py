@@ -41,7 +41,16 @@ def finger_rows(observation, keys):
   return np.concatenate(rows, axis=1)
 
 
-def views(rows, xp=np):
-  """(..., fingers, fingers * features): finger i's row first, then i+1's, round the hand."""
+def views(rows, xp=np, with_index=False):
+  """(..., fingers, fingers * features): finger i's row first, then i+1's, round the hand.
+
+  `with_index` ends each view with its finger's index, one-hot: the fingers can
+  then take turns, where the symmetric policy must move every finger of a
+  symmetric grasp alike.
+  """
   turned = xp.stack([xp.roll(rows, -i, axis=-2) for i in range(NUM_FINGERS)], axis=-3)
-  return turned.reshape(turned.shape[:-2] + (-1,))
+  turned = turned.reshape(turned.shape[:-2] + (-1,))
+  if not with_index:
+    return turned
+  index = xp.broadcast_to(xp.eye(NUM_FINGERS), turned.shape[:-1] + (NUM_FINGERS,))
+  return xp.concatenate([turned, index], axis=-1)

@@ -19,14 +19,14 @@ class PPONetworks:
 
 
 def make_networks(action_size, hidden_sizes, initial_log_std, policy_input_size=None,
-                  finger_shared=False):
+                  finger_shared=False, finger_index=False):
   """Separate policy and value MLPs; the policy's log std is state-independent.
 
   The policy reads the first `policy_input_size` observation entries (all when
   None); the value reads all of them, privileged ones included. With
   `finger_shared` the policy's entries are the fingers' rows and one MLP gives
   each finger's actions from its view (`agents/ppo/fingers.py`), with one log
-  std per joint of a finger.
+  std per joint of a finger; `finger_index` adds the finger's index to its view.
   """
   shared = fingers.NUM_FINGERS if finger_shared else 1
 
@@ -34,7 +34,7 @@ def make_networks(action_size, hidden_sizes, initial_log_std, policy_input_size=
     policy_input = observation[..., :policy_input_size]
     if finger_shared:
       rows = policy_input.reshape(policy_input.shape[:-1] + (shared, -1))
-      policy_input = fingers.views(rows, jnp)
+      policy_input = fingers.views(rows, jnp, finger_index)
     torso = hk.nets.MLP(list(hidden_sizes), activation=jax.nn.elu,
                         activate_final=True, name='policy_torso')(policy_input)
     # A near-zero initial mean: the untrained policy holds the grasp and
@@ -74,7 +74,7 @@ class NumpyPolicy:
   `tests/test_ppo_learner.py` checks that both give the same outputs.
   """
 
-  def __init__(self, params, finger_shared=False):
+  def __init__(self, params, finger_shared=False, finger_index=False):
     def layer(name):
       return (np.asarray(params[name]['w'], np.float64),
               np.asarray(params[name]['b'], np.float64))
@@ -85,8 +85,9 @@ class NumpyPolicy:
       return [layer(name) for name in names]
     self._torso = layers('policy_torso')
     self._shared = fingers.NUM_FINGERS if finger_shared else 1
+    self._index = finger_index
     # The policy's observation entries (a finger's view holds all of them).
-    self.input_size = self._torso[0][0].shape[0]
+    self.input_size = self._torso[0][0].shape[0] - (fingers.NUM_FINGERS if finger_index else 0)
     self._head = layer('policy_head')
     self._value = layers('value')
     self.std = np.tile(np.exp(np.asarray(params['~']['log_std'], np.float64)), self._shared)
@@ -95,7 +96,8 @@ class NumpyPolicy:
   def mean(self, observation):
     policy_input = observation[:self.input_size]
     if self._shared > 1:
-      policy_input = fingers.views(policy_input.reshape(self._shared, -1))
+      policy_input = fingers.views(policy_input.reshape(self._shared, -1),
+                                   with_index=self._index)
     return _mlp([self._head], _mlp(self._torso, policy_input,
                                    activate_final=True)).reshape(-1)
 
