@@ -71,7 +71,7 @@ _ENTROPY_COST = flags.DEFINE_float('entropy_cost', _DEFAULTS.entropy_cost, 'Entr
 _VALUE_COST = flags.DEFINE_float('value_cost', _DEFAULTS.value_cost, 'Value loss weight.')
 _NORMALIZE_VALUES = flags.DEFINE_bool('normalize_values', _DEFAULTS.normalize_values, 'Learn standardised returns.')
 _HIDDEN_SIZES = flags.DEFINE_list('hidden_sizes', [str(h) for h in _DEFAULTS.hidden_sizes], 'MLP widths.')
-_FINGER_SHARED = flags.DEFINE_bool('finger_shared', None, 'One policy MLP for the five fingers, each acting on its own view of the hand (agents/ppo/fingers.py); needs a z-axis task. Default: on for the z-axis tasks, off for the others.')
+_FINGER_SHARED = flags.DEFINE_bool('finger_shared', _DEFAULTS.finger_shared, 'One policy MLP for the five fingers, each acting on its own view of the hand (agents/ppo/fingers.py); z-axis tasks only.')
 _FINGER_INDEX = flags.DEFINE_bool('finger_index', _DEFAULTS.finger_index, 'With the finger-shared policy, each finger also sees its index, so the fingers can take turns.')
 _INITIAL_LOG_STD = flags.DEFINE_float('initial_log_std', _DEFAULTS.initial_log_std, 'Initial policy log std.')
 _NOISE_EXPONENT = flags.DEFINE_float('noise_exponent', _DEFAULTS.noise_exponent, 'Beta of the action noise\'s 1/f^beta spectrum: 0 white (PPO\'s usual), 0.5 or 1 (pink) keep each joint\'s noise going one way for longer.')
@@ -96,7 +96,7 @@ def flag_config():
       entropy_cost=_ENTROPY_COST.value, value_cost=_VALUE_COST.value,
       normalize_values=_NORMALIZE_VALUES.value,
       hidden_sizes=tuple(int(h) for h in _HIDDEN_SIZES.value),
-      finger_shared=bool(_FINGER_SHARED.value),  # None (the default) is settled in main.
+      finger_shared=_FINGER_SHARED.value,
       finger_index=_FINGER_INDEX.value,
       initial_log_std=_INITIAL_LOG_STD.value, noise_exponent=_NOISE_EXPONENT.value,
       novelty_cost=_NOVELTY_COST.value,
@@ -168,14 +168,11 @@ def main(argv):
   axis = probe.task.axis
   z_axis = np.allclose(axis, (0.0, 0.0, 1.0))
   probe.close()
-  if not _RESUME.value and _FINGER_SHARED.value is None:  # On where the symmetry holds.
-    config = dataclasses.replace(config, finger_shared=bool(z_axis))
-    settings['ppo'] = dataclasses.asdict(config)
   if config.finger_index and not config.finger_shared:
     fail('--finger_index needs the finger-shared policy (--finger_shared)')
   if config.finger_shared and not z_axis:
     fail(f'--finger_shared needs a z-axis task (the hand\'s symmetry); {settings["task"]} '
-         f'turns about {np.round(axis, 3).tolist()} (pass --nofinger_shared)')
+         f'turns about {np.round(axis, 3).tolist()}')
   batch_size = settings['num_workers'] * config.unroll_length
   if config.novelty_cost < 0:
     fail(f'--novelty_cost must be >= 0 (0 turns the bonus off), got {config.novelty_cost}')

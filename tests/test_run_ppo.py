@@ -45,7 +45,7 @@ def test_smoke_run_writes_metrics_checkpoints_and_plot(tmp_path, workers, init):
   assert (run_dir / 'learning_curve.png').stat().st_size > 1000
   settings = json.loads((run_dir / 'config.json').read_text())
   assert settings['num_workers'] == workers and settings['init'] == init
-  assert settings['ppo']['finger_shared']  # The default on a z-axis task.
+  assert not settings['ppo']['finger_shared']  # One MLP for the hand, by default.
 
 
 @pytest.mark.parametrize('exploration', [
@@ -81,14 +81,14 @@ def test_evaluate_prints_physical_metrics_as_json(tmp_path):
   assert sum(report['contacts_histogram']) == pytest.approx(1.0, abs=1e-3)
 
 
-def test_a_run_with_a_privileged_value_and_one_mlp_for_the_whole_hand_trains_and_evaluates(
+def test_a_run_with_a_privileged_value_and_a_finger_shared_policy_trains_and_evaluates(
     tmp_path):
   run_dir = tmp_path / 'run'
   result = run('run_ppo.py', '--num_steps', '512', '--num_workers', '1', '--run_dir',
-               str(run_dir), '--privileged_value', '--nofinger_shared', *TINY)
+               str(run_dir), '--privileged_value', '--finger_shared', '--finger_index', *TINY)
   assert result.returncode == 0, result.stderr[-3000:]
   ppo = json.loads((run_dir / 'config.json').read_text())['ppo']
-  assert ppo['privileged_value'] and not ppo['finger_shared']
+  assert ppo['privileged_value'] and ppo['finger_shared'] and ppo['finger_index']
   result = run('evaluate.py', '--run', str(run_dir), '--episodes', '1', '--json')
   assert result.returncode == 0, result.stderr[-3000:]
   assert 'rotation_rad_median' in json.loads(result.stdout.strip().splitlines()[-1])
@@ -155,6 +155,8 @@ def test_bad_input_gives_one_line_errors(tmp_path):
                   'action_scale must be > 0')
   _one_line_error(run('run_ppo.py', '--task', 'gait_sphere_x', '--finger_shared', '--run_dir',
                       str(tmp_path / 'g')), '--finger_shared needs a z-axis task')
+  _one_line_error(run('run_ppo.py', '--finger_index', '--run_dir', str(tmp_path / 'h')),
+                  '--finger_index needs the finger-shared policy')
   _one_line_error(run('run_ppo.py', '--resume', '--run_dir', str(tmp_path / 'missing')),
                   'no config.json')
   _one_line_error(run('evaluate.py', '--run', str(tmp_path / 'missing')), 'no run directory')

@@ -26,8 +26,7 @@ class PPOConfig:
     finger_shared: one policy MLP for all five fingers, each finger's actions
       from its own view of the hand in its own frame (`agents/ppo/fingers.py`):
       the z-axis tasks' symmetry under a turn of 72 degrees, built in, so that a
-      move one finger learns every finger knows. z-axis tasks only;
-      `agents/run_ppo.py` turns it on for them unless `--nofinger_shared`.
+      move one finger learns every finger knows. z-axis tasks only.
     finger_index: with `finger_shared`, each finger's view also carries the
       finger's index, so that the fingers can take turns (move back in groups)
       from a grasp that looks alike to all of them, where the symmetric policy
