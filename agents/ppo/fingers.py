@@ -5,8 +5,9 @@ every finger's state to its neighbour. With `finger_shared` the policy's inputs
 are the fingers' observations row by row, each in its own finger's frame, and
 one MLP maps each finger's view (its own row, then its neighbours' in order
 round the hand) to that finger's three set-point changes. What one finger
-learns, a regrasp say, every finger then knows, and a turned state gets the
-turned action.
+learns every finger then knows, and a turned state gets the turned action; but
+a grasp that looks alike to every finger gets the same move from all of them,
+hence the option of each view carrying its finger's index.
 """
 
 import numpy as np
