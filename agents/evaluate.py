@@ -7,7 +7,9 @@ return, radians turned about the axis per episode (median, mean), and of them
 those turned while three or more fingertips and nothing else hold the object
 (the reward's condition; rolling it on the links is not gaiting), the mean w.k
 while at least three fingertips hold the object, the drop rate, the mean time
-to a drop and the share of steps with 0..5 fingertips on the object.
+to a drop, the share of steps with 0..5 fingertips on the object, and the
+regrasps per episode (a fingertip leaving the object and touching it again
+elsewhere on it: what a gait does and an in-grasp twist does not).
 """
 
 import json
@@ -108,6 +110,7 @@ def main(argv):
   drops = [e['time_to_drop_s'] for e in episodes if e['dropped']]
   contacts = np.sum([e['contacts'] for e in episodes], axis=0)
   held = [e['angvel_held'] for e in episodes]
+  regrasps = [e['regrasps'] for e in episodes]
   result = dict(
       task=task, run=str(_RUN.value), checkpoint_iteration=int(saved['iteration']),
       env_steps_trained=int(saved['env_steps']), episodes=len(episodes),
@@ -122,6 +125,7 @@ def main(argv):
       drop_rate=len(drops) / len(episodes),
       time_to_drop_s_mean=float(np.mean(drops)) if drops else None,
       contacts_histogram=(contacts / max(contacts.sum(), 1)).round(4).tolist(),
+      regrasps_median=float(np.median(regrasps)), regrasps_mean=float(np.mean(regrasps)),
       noise=task_kwargs['noise'], perturbation_force=_PERTURBATION_FORCE.value)
   if _JSON.value:
     print(json.dumps(result))
@@ -143,6 +147,8 @@ def main(argv):
         '  time to drop                    none')
   print('  steps with n_c = 0..5       ' +
         ' '.join(f'{v:.0%}' for v in result['contacts_histogram']))
+  print(f'  regrasps per episode        {result["regrasps_median"]:9.1f}   '
+        f'(median; mean {result["regrasps_mean"]:.1f})')
 
 
 if __name__ == '__main__':

@@ -272,6 +272,7 @@ def main(argv):
         episode_return=mean('episode_return'), rotation_rad=mean('rotation_rad'),
         rotation_fingertips_rad=mean('rotation_fingertips_rad'),
         drop_rate=mean('dropped'), episode_length=mean('steps'),
+        regrasps=mean('regrasps'),
         collect_s=iteration_info['collect_s'],
         learn_s=seconds - iteration_info['collect_s'], **learner.last_metrics))
     bar.update(batch_size)

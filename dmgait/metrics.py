@@ -13,8 +13,13 @@ The turn is also summed over the steps that end with the object held by three
 or more fingertips and nothing else, the reward's own condition: an object
 rolled on the finger links, or pushed while one fingertip touches it, turns
 without being finger-gaited, and only the first sum counts it.
+
+Regrasps tell a gait from in-grasp motion, whatever the axis: a fingertip that
+leaves the object and touches it again at another place on it. An in-grasp
+twist turns the object as far as the fingers reach without one.
 """
 
+import mujoco
 import numpy as np
 
 from dmgait import initializers
@@ -24,6 +29,13 @@ from dmgait import wrappers
 # object turns (early in-grasp twists, or steadily, gait after gait).
 MARK_SECONDS = 5.0
 
+# A regrasp: a fingertip off the object for at least REGRASP_OFF_SECONDS (not
+# the chatter of a contact flickering for a step) that touches it again at least
+# REGRASP_DISTANCE (m) from where it left, in the object's frame (not a finger
+# lifted and put back on the same spot).
+REGRASP_OFF_SECONDS = 0.1
+REGRASP_DISTANCE = 0.01
+
 
 class PhysicalMetrics(wrappers.EnvironmentWrapper):
   """Passes timesteps through and keeps the current episode's physical metrics."""
@@ -32,6 +44,7 @@ class PhysicalMetrics(wrappers.EnvironmentWrapper):
     super().__init__(environment)
     self._num_tips = len(environment.task.hand.fingertips)
     self._mark_steps = round(MARK_SECONDS / environment.control_timestep())
+    self._off_steps = round(REGRASP_OFF_SECONDS / environment.control_timestep())
     self._start()
 
   def _start(self):
@@ -42,6 +55,7 @@ class PhysicalMetrics(wrappers.EnvironmentWrapper):
     self.dropped = False
     self.time_to_drop = None  # Seconds, when dropped.
     self.contacts = np.zeros(self._num_tips + 1, int)  # Steps with n_c = 0..5.
+    self.regrasps = np.zeros(self._num_tips, int)  # Per fingertip.
     self.steps = 0
 
   def _begin_episode(self):
@@ -53,6 +67,32 @@ class PhysicalMetrics(wrappers.EnvironmentWrapper):
     address = task.object.qpos_address + 3
     self._quaternion = slice(address, address + 4)
     self._orientation = physics.data.qpos[self._quaternion].copy()
+    self._position = slice(address - 3, address)
+    self._tips = physics.bind(task.hand.fingertips)
+    self._touching = task.grasp_state.fingertips_touching.copy()
+    self._left_at = [None] * self._num_tips  # (step, object-frame point) of a leave.
+
+  def _tips_in_object_frame(self):
+    physics = self._environment.physics
+    rotation = np.zeros(9)
+    mujoco.mju_quat2Mat(rotation, physics.data.qpos[self._quaternion])
+    offsets = self._tips.xpos - physics.data.qpos[self._position]
+    return offsets @ rotation.reshape(3, 3)  # Rows: R.T @ offset.
+
+  def _count_regrasps(self, touching):
+    changed = np.flatnonzero(touching != self._touching)
+    self._touching = touching.copy()
+    if not len(changed):
+      return
+    points = self._tips_in_object_frame()
+    for tip in changed:
+      if not touching[tip]:
+        self._left_at[tip] = (self.steps, points[tip])
+      elif self._left_at[tip] is not None:
+        step, point = self._left_at[tip]
+        if (self.steps - step >= self._off_steps and
+            np.linalg.norm(points[tip] - point) >= REGRASP_DISTANCE):
+          self.regrasps[tip] += 1
 
   def _turn(self):
     """Radians the object turned about k in the control step just taken."""
@@ -81,6 +121,7 @@ class PhysicalMetrics(wrappers.EnvironmentWrapper):
     if self.steps % self._mark_steps == 0:
       self.rotation_marks.append(self.rotation)
     self.contacts[state.num_contacts] += 1
+    self._count_regrasps(state.fingertips_touching)
     if state.num_contacts >= 3:
       self.held_spin.append(spin)
     if state.dropped and not self.dropped:
@@ -98,4 +139,6 @@ class PhysicalMetrics(wrappers.EnvironmentWrapper):
         dropped=self.dropped,
         time_to_drop_s=self.time_to_drop,
         steps=self.steps,
-        contacts=self.contacts.copy())
+        contacts=self.contacts.copy(),
+        regrasps=int(self.regrasps.sum()),
+        regrasps_per_fingertip=self.regrasps.tolist())

@@ -139,7 +139,8 @@ def main(argv):
     summary = env.summary()
     print(f'{task} episode {episode}: {summary["rotation_rad"]:.2f} rad turned '
           f'in {summary["steps"] * env.control_timestep():.1f} s, '
-          f'{"dropped at %.1f s" % summary["time_to_drop_s"] if summary["dropped"] else "held"}; '
+          f'{"dropped at %.1f s" % summary["time_to_drop_s"] if summary["dropped"] else "held"}, '
+          f'{summary["regrasps"]} regrasps; '
           f'radians by every {metrics.MARK_SECONDS:g} s: '
           + ' '.join(f'{r:.2f}' for r in summary['rotation_marks']))
   env.close()

@@ -58,3 +58,29 @@ def test_the_turn_is_counted_from_orientations_when_the_spin_changes_within_a_st
   expected = rate * tau * (1.0 - np.exp(-steps * env.control_timestep() / tau))
   assert env.summary()['rotation_rad'] == pytest.approx(expected, rel=5e-3)
   assert sampled < 0.95 * expected  # What a once-a-step sample of w would count.
+
+
+def _moves(env, moves):
+  """Steps the actions of `moves`, (finger 0's roll, proximal flex, steps) each."""
+  env.reset()
+  for roll, flex, steps in moves:
+    action = np.zeros(15)
+    action[:2] = roll, flex
+    for _ in range(steps):
+      env.step(action)
+  return env.summary()
+
+
+def test_a_fingertip_put_back_elsewhere_on_the_object_is_a_regrasp(make_env):
+  env = metrics.PhysicalMetrics(make_env('gait_sphere_z', init='fixed'))
+  # Finger 0 flexes out (off the sphere), rolls 11 degrees round it, flexes back
+  # in; the other four hold the sphere still.
+  moved = _moves(env, [(0, 0, 10), (0, -1, 6), (1, 0, 4), (0, 1, 14), (0, 0, 10)])
+  assert not moved['dropped']
+  assert moved['regrasps_per_fingertip'] == [1, 0, 0, 0, 0]
+  # Out and back in without the roll: it touches the same spot again.
+  replaced = _moves(env, [(0, 0, 10), (0, -1, 6), (0, 0, 4), (0, 1, 6), (0, 0, 10)])
+  assert env.summary()['contacts'][5] > 0 and not replaced['dropped']
+  assert replaced['regrasps'] == 0
+  # Holding still: no fingertip leaves.
+  assert _moves(env, [(0, 0, 40)])['regrasps'] == 0

@@ -39,7 +39,7 @@ def test_smoke_run_writes_metrics_checkpoints_and_plot(tmp_path, workers, init):
       range(256 * workers, 1536 + 256 * workers - 1, 256 * workers))[:len(metrics)]
   assert int(metrics[-1]['env_steps']) >= 1536
   for column in ('episode_return', 'rotation_rad', 'rotation_fingertips_rad', 'drop_rate',
-                 'loss', 'approx_kl', 'entropy', 'steps_per_second'):
+                 'regrasps', 'loss', 'approx_kl', 'entropy', 'steps_per_second'):
     assert metrics[-1][column] != ''
   assert os.listdir(run_dir / 'checkpoints')
   assert (run_dir / 'learning_curve.png').stat().st_size > 1000
@@ -74,7 +74,8 @@ def test_evaluate_prints_physical_metrics_as_json(tmp_path):
   report = json.loads(result.stdout.strip().splitlines()[-1])
   for key in ('return_mean', 'rotation_rad_median', 'rotation_rad_mean',
               'rotation_fingertips_rad_median', 'rotation_fingertips_rad_mean', 'angvel_mean',
-              'drop_rate', 'time_to_drop_s_mean', 'contacts_histogram'):
+              'drop_rate', 'time_to_drop_s_mean', 'contacts_histogram', 'regrasps_median',
+              'regrasps_mean'):
     assert key in report
   assert report['episodes'] == 2 and len(report['contacts_histogram']) == 6
   assert list(report['rotation_rad_median_by_time']) == ['5', '10', '15', '20', '25', '30']

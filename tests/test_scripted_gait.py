@@ -24,6 +24,8 @@ def test_the_scripted_gait_turns_round_objects_a_full_turn_in_an_episode(make_en
   for tip in range(5):
     breaks = np.flatnonzero(touching[:-1, tip] & ~touching[1:, tip])
     assert len(breaks) >= 3, tip
+  # ... and touches it again elsewhere: the metric counts those regrasps.
+  assert min(summary['regrasps_per_fingertip']) >= 3, summary['regrasps_per_fingertip']
   assert summary['contacts'][:3].sum() == 0  # Always three or more fingertips hold.
   # ... and nothing else, so all of the turn is the fingertips'.
   assert summary['rotation_fingertips_rad'] == pytest.approx(summary['rotation_rad'], rel=0.02)

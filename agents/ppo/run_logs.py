@@ -12,7 +12,7 @@ from dmgait import atomic
 COLUMNS = (
     'iteration', 'env_steps', 'wall_time_s', 'steps_per_second', 'episodes',
     'episode_return', 'rotation_rad', 'rotation_fingertips_rad', 'drop_rate',
-    'episode_length', 'loss', 'policy_loss', 'value_loss', 'entropy', 'approx_kl',
+    'episode_length', 'regrasps', 'loss', 'policy_loss', 'value_loss', 'entropy', 'approx_kl',
     'clip_fraction', 'collect_s', 'learn_s', 'novelty_bonus')
 
 
