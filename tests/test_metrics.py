@@ -80,7 +80,7 @@ def test_a_fingertip_put_back_elsewhere_on_the_object_is_a_regrasp(make_env):
   assert moved['regrasps_per_fingertip'] == [1, 0, 0, 0, 0]
   # Out and back in without the roll: it touches the same spot again.
   replaced = _moves(env, [(0, 0, 10), (0, -1, 6), (0, 0, 4), (0, 1, 6), (0, 0, 10)])
-  assert env.summary()['contacts'][5] > 0 and not replaced['dropped']
+  assert replaced['contacts'][5] > 0 and not replaced['dropped']
   assert replaced['regrasps'] == 0
   # Holding still: no fingertip leaves.
   assert _moves(env, [(0, 0, 40)])['regrasps'] == 0
