@@ -64,10 +64,10 @@ class PhysicalMetrics(wrappers.EnvironmentWrapper):
     task, physics = self._environment.task, self._environment.physics
     palm = physics.bind(task.hand.palm_frame).xmat.reshape(3, 3)
     self._world_axis = palm @ task.axis  # The hand is fixed to the world.
-    address = task.object.qpos_address + 3
-    self._quaternion = slice(address, address + 4)
+    start = task.object.qpos_address  # The free joint: position, then quaternion.
+    self._position = slice(start, start + 3)
+    self._quaternion = slice(start + 3, start + 7)
     self._orientation = physics.data.qpos[self._quaternion].copy()
-    self._position = slice(address - 3, address)
     self._tips = physics.bind(task.hand.fingertips)
     self._touching = task.grasp_state.fingertips_touching.copy()
     self._left_at = [None] * self._num_tips  # (step, object-frame point) of a leave.
@@ -81,9 +81,9 @@ class PhysicalMetrics(wrappers.EnvironmentWrapper):
 
   def _count_regrasps(self, touching):
     changed = np.flatnonzero(touching != self._touching)
-    self._touching = touching.copy()
     if not len(changed):
       return
+    self._touching = touching.copy()
     points = self._tips_in_object_frame()
     for tip in changed:
       if not touching[tip]:
