@@ -32,7 +32,7 @@ from dmgait import suite
 _TASK = flags.DEFINE_string('task', 'gait_sphere_z', 'Task to collect on.')
 _ITERATIONS = flags.DEFINE_integer('iterations', 5, 'Timed iterations per setting.')
 _UNROLL_LENGTH = flags.DEFINE_integer('unroll_length', 2048, 'Steps per worker per iteration.')
-_FINGER_SHARED = flags.DEFINE_bool('finger_shared', False, 'Time the finger-shared policy instead of one MLP for the hand.')
+_FINGER_SHARED = flags.DEFINE_bool('finger_shared', True, 'Time the finger-shared policy, run_ppo.py\'s default on z-axis tasks; --nofinger_shared times one MLP for the hand.')
 
 
 def measure(num_workers, config, task_kwargs):

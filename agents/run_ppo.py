@@ -41,7 +41,7 @@ _SEED = flags.DEFINE_integer('seed', 0, 'Seed of the networks, the workers and t
 _INIT = flags.DEFINE_enum('init', 'sgs', ['sgs', 'fixed'], 'Initial states: Stable Grasp Sampling or the fixed grasp.')
 _OBSERVATIONS = flags.DEFINE_list('observations', ['q', 'q_d', 'c', 't_n', 'n_hat'],
                                   'Observation components the policy sees (the paper\'s ablations).')
-_SGS_SECTOR = flags.DEFINE_float('sgs_sector', 40.0, 'Width (degrees) of each finger\'s sector of the SGS annulus; 72 splits the whole annulus among the five fingers.')
+_SGS_SECTOR = flags.DEFINE_float('sgs_sector', 120.0, 'Width (degrees) of each finger\'s sector of the SGS annulus (the task\'s default is 40; 72 splits the whole annulus among the five fingers): sectors wider than that overlap and stagger the fingers\' rolls, so that one finger reaches its limit while the others still have range, the state in which a gait lifts it.')
 _EXPLORED_FRACTION = flags.DEFINE_float('explored_fraction', 0.0, 'Share of training episodes that start instead from states that a search of random set-point moves reached while turning the object (an exploration aid outside the paper that needs no gait; evaluation always starts from SGS).')
 _EXPLORE_EXPANSIONS = flags.DEFINE_integer('explore_expansions', 30000, 'Moves that search tries (about 5 ms each, once per object and axis; the states are cached with the SGS banks).')
 _GAIT_FRACTION = flags.DEFINE_float('gait_fraction', 0.0, 'Share of training episodes that start mid-gait, from states of the scripted gait, instead of SGS (an exploration aid outside the paper; evaluation always starts from SGS).')
@@ -71,7 +71,7 @@ _ENTROPY_COST = flags.DEFINE_float('entropy_cost', _DEFAULTS.entropy_cost, 'Entr
 _VALUE_COST = flags.DEFINE_float('value_cost', _DEFAULTS.value_cost, 'Value loss weight.')
 _NORMALIZE_VALUES = flags.DEFINE_bool('normalize_values', _DEFAULTS.normalize_values, 'Learn standardised returns.')
 _HIDDEN_SIZES = flags.DEFINE_list('hidden_sizes', [str(h) for h in _DEFAULTS.hidden_sizes], 'MLP widths.')
-_FINGER_SHARED = flags.DEFINE_bool('finger_shared', _DEFAULTS.finger_shared, 'One policy MLP for the five fingers, each acting on its own view of the hand (agents/ppo/fingers.py); z-axis tasks only.')
+_FINGER_SHARED = flags.DEFINE_bool('finger_shared', None, 'One policy MLP for the five fingers, each acting on its own view of the hand (agents/ppo/fingers.py); z-axis tasks only. Default: on for z-axis tasks, off for the others.')
 _FINGER_INDEX = flags.DEFINE_bool('finger_index', _DEFAULTS.finger_index, 'With the finger-shared policy, each finger also sees its index, so the fingers can take turns.')
 _INITIAL_LOG_STD = flags.DEFINE_float('initial_log_std', _DEFAULTS.initial_log_std, 'Initial policy log std.')
 _NOISE_EXPONENT = flags.DEFINE_float('noise_exponent', _DEFAULTS.noise_exponent, 'Beta of the action noise\'s 1/f^beta spectrum: 0 white (PPO\'s usual), 0.5 or 1 (pink) keep each joint\'s noise going one way for longer.')
@@ -96,7 +96,7 @@ def flag_config():
       entropy_cost=_ENTROPY_COST.value, value_cost=_VALUE_COST.value,
       normalize_values=_NORMALIZE_VALUES.value,
       hidden_sizes=tuple(int(h) for h in _HIDDEN_SIZES.value),
-      finger_shared=_FINGER_SHARED.value,
+      finger_shared=bool(_FINGER_SHARED.value),
       finger_index=_FINGER_INDEX.value,
       initial_log_std=_INITIAL_LOG_STD.value, noise_exponent=_NOISE_EXPONENT.value,
       novelty_cost=_NOVELTY_COST.value,
@@ -168,6 +168,9 @@ def main(argv):
   axis = probe.task.axis
   z_axis = np.allclose(axis, (0.0, 0.0, 1.0))
   probe.close()
+  if not _RESUME.value and _FINGER_SHARED.value is None:  # The default: the symmetry where it holds.
+    config = dataclasses.replace(config, finger_shared=bool(z_axis))
+    settings['ppo'] = dataclasses.asdict(config)
   if config.finger_index and not config.finger_shared:
     fail('--finger_index needs the finger-shared policy (--finger_shared)')
   if config.finger_shared and not z_axis:

@@ -28,11 +28,12 @@ def rows(run_dir):
     return list(csv.DictReader(f))
 
 
-@pytest.mark.parametrize('workers,init', [(1, 'fixed'), (2, 'sgs')])
-def test_smoke_run_writes_metrics_checkpoints_and_plot(tmp_path, workers, init):
+@pytest.mark.parametrize('workers,init,task', [(1, 'fixed', 'gait_sphere_x'),
+                                               (2, 'sgs', 'gait_sphere_z')])
+def test_smoke_run_writes_metrics_checkpoints_and_plot(tmp_path, workers, init, task):
   run_dir = tmp_path / 'run'
-  result = run('run_ppo.py', '--num_steps', str(1536), '--num_workers', str(workers),
-               '--init', init, '--run_dir', str(run_dir), *TINY)
+  result = run('run_ppo.py', '--task', task, '--num_steps', str(1536), '--num_workers',
+               str(workers), '--init', init, '--run_dir', str(run_dir), *TINY)
   assert result.returncode == 0, result.stderr[-3000:]
   metrics = rows(run_dir)
   assert [int(r['env_steps']) for r in metrics] == list(
@@ -45,7 +46,8 @@ def test_smoke_run_writes_metrics_checkpoints_and_plot(tmp_path, workers, init):
   assert (run_dir / 'learning_curve.png').stat().st_size > 1000
   settings = json.loads((run_dir / 'config.json').read_text())
   assert settings['num_workers'] == workers and settings['init'] == init
-  assert not settings['ppo']['finger_shared']  # One MLP for the hand, by default.
+  # By default the finger-shared policy where the hand's symmetry holds, one MLP elsewhere.
+  assert settings['ppo']['finger_shared'] == task.endswith('_z')
 
 
 @pytest.mark.parametrize('exploration', [
@@ -156,8 +158,10 @@ def test_bad_input_gives_one_line_errors(tmp_path):
                   'action_scale must be > 0')
   _one_line_error(run('run_ppo.py', '--task', 'gait_sphere_x', '--finger_shared', '--run_dir',
                       str(tmp_path / 'g')), '--finger_shared needs a z-axis task')
-  _one_line_error(run('run_ppo.py', '--finger_index', '--run_dir', str(tmp_path / 'h')),
-                  '--finger_index needs the finger-shared policy')
+  _one_line_error(run('run_ppo.py', '--finger_index', '--nofinger_shared', '--run_dir',
+                      str(tmp_path / 'h')), '--finger_index needs the finger-shared policy')
+  _one_line_error(run('run_ppo.py', '--task', 'gait_sphere_y', '--finger_index', '--run_dir',
+                      str(tmp_path / 'i')), '--finger_index needs the finger-shared policy')
   _one_line_error(run('run_ppo.py', '--resume', '--run_dir', str(tmp_path / 'missing')),
                   'no config.json')
   _one_line_error(run('evaluate.py', '--run', str(tmp_path / 'missing')), 'no run directory')

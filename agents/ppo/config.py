@@ -12,6 +12,10 @@ class PPOConfig:
       fresh reset (an episode cut short by the budget is bootstrapped).
     num_epochs: passes over an iteration's batch.
     num_minibatches: minibatches per pass; the batch is workers * unroll_length.
+      10 passes of 32 minibatches take 320 Adam steps per 4,096-step batch, as
+      cleanrl's and Stable-Baselines3's MuJoCo settings do per 2,048; with 4 of
+      4 (16 steps) PPO moved too little per sample to find the regrasp in 5 M
+      steps (README, "The shipped run").
     learning_rate: Adam's step size.
     max_grad_norm: global gradient norm clipping.
     discount: gamma.
@@ -26,7 +30,8 @@ class PPOConfig:
     finger_shared: one policy MLP for all five fingers, each finger's actions
       from its own view of the hand in its own frame (`agents/ppo/fingers.py`):
       the z-axis tasks' symmetry under a turn of 72 degrees, built in, so that a
-      move one finger learns every finger knows. z-axis tasks only.
+      move one finger learns every finger knows. z-axis tasks only;
+      `agents/run_ppo.py` turns it on for them unless told otherwise.
     finger_index: with `finger_shared`, each finger's view also carries the
       finger's index, so that the fingers can take turns (move back in groups)
       from a grasp that looks alike to all of them, where the symmetric policy
@@ -54,8 +59,8 @@ class PPOConfig:
       not pushed by the advantages of an untrained value.
   """
   unroll_length: int = 2048
-  num_epochs: int = 4
-  num_minibatches: int = 4
+  num_epochs: int = 10
+  num_minibatches: int = 32
   learning_rate: float = 3e-4
   max_grad_norm: float = 0.5
   discount: float = 0.99
