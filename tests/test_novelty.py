@@ -11,7 +11,8 @@ from agents.ppo import novelty
 
 def _novelty(size=6, seed=0):
   config = dataclasses.replace(config_module.PPOConfig(), novelty_cost=0.1,
-                               novelty_hidden_sizes=(32, 32), learning_rate=1e-3)
+                               novelty_hidden_sizes=(32, 32), learning_rate=1e-3,
+                               num_minibatches=2)
   return novelty.Novelty(config, size, seed)
 
 
