@@ -33,6 +33,11 @@ _TASK = flags.DEFINE_string('task', 'gait_sphere_z', 'Task to collect on.')
 _ITERATIONS = flags.DEFINE_integer('iterations', 5, 'Timed iterations per setting.')
 _UNROLL_LENGTH = flags.DEFINE_integer('unroll_length', 2048, 'Steps per worker per iteration.')
 _FINGER_SHARED = flags.DEFINE_bool('finger_shared', True, 'Time the finger-shared policy, run_ppo.py\'s default on z-axis tasks; --nofinger_shared times one MLP for the hand.')
+_DEFAULTS = config_module.PPOConfig()
+# The update's cost grows with its passes and the networks' widths: what to time.
+_NUM_EPOCHS = flags.DEFINE_integer('num_epochs', _DEFAULTS.num_epochs, 'Passes over each batch, as in run_ppo.py.')
+_NUM_MINIBATCHES = flags.DEFINE_integer('num_minibatches', _DEFAULTS.num_minibatches, 'Minibatches per pass, as in run_ppo.py.')
+_HIDDEN_SIZES = flags.DEFINE_list('hidden_sizes', [str(h) for h in _DEFAULTS.hidden_sizes], 'MLP widths, as in run_ppo.py.')
 
 
 def measure(num_workers, config, task_kwargs):
@@ -70,14 +75,19 @@ def main(argv):
   del argv  # Unused.
   ray.init(num_cpus=os.cpu_count(), include_dashboard=False, log_to_driver=False,
            logging_level='ERROR')
-  config = config_module.PPOConfig(unroll_length=_UNROLL_LENGTH.value,
-                                   finger_shared=_FINGER_SHARED.value)
+  config = config_module.PPOConfig(
+      unroll_length=_UNROLL_LENGTH.value, num_epochs=_NUM_EPOCHS.value,
+      num_minibatches=_NUM_MINIBATCHES.value,
+      hidden_sizes=tuple(int(h) for h in _HIDDEN_SIZES.value),
+      finger_shared=_FINGER_SHARED.value)
   task_kwargs = dict(drop_penalty=50.0)
   one, one_share = measure(1, config, task_kwargs)
   two, two_share = measure(2, config, task_kwargs)
   print(f'{_TASK.value}, {os.cpu_count()} CPUs, {_ITERATIONS.value} iterations of '
         f'{config.unroll_length} steps per worker, '
-        f'{"finger-shared policy" if config.finger_shared else "one MLP"}:')
+        f'{"finger-shared policy" if config.finger_shared else "one MLP"}, '
+        f'{"-".join(map(str, config.hidden_sizes))} wide, {config.num_epochs} passes of '
+        f'{config.num_minibatches} minibatches:')
   print(f'  1 worker : {one:7.0f} env steps/s, learner {one_share:.1%} of wall time')
   print(f'  2 workers: {two:7.0f} env steps/s, learner {two_share:.1%} of wall time')
   print(f'  2 workers / 1 worker = {two / one:.2f}')

@@ -177,3 +177,17 @@ def test_bad_input_gives_one_line_errors(tmp_path):
   _one_line_error(run('evaluate.py', '--run', str(run_dir)), 'config.json is corrupt')
   _one_line_error(run('run_ppo.py', '--run_dir', str(run_dir), '--num_steps', '256', *TINY),
                   'already holds a run')
+
+
+def test_the_throughput_benchmark_reports_both_settings_and_their_ratio():
+  result = run('benchmark_throughput.py', '--iterations', '1', '--unroll_length', '128',
+               '--num_epochs', '2', '--num_minibatches', '2', '--hidden_sizes', '32,32')
+  assert result.returncode == 0, result.stderr[-3000:]
+  out = result.stdout
+  assert '32-32 wide, 2 passes of 2 minibatches' in out
+  rates = [float(m) for m in re.findall(r'(\d+) env steps/s, learner', out)]
+  shares = [float(m) for m in re.findall(r'learner ([\d.]+)% of wall time', out)]
+  assert len(rates) == 2 and all(r > 0 for r in rates)
+  assert len(shares) == 2 and all(0 < s < 100 for s in shares)
+  ratio = float(re.search(r'2 workers / 1 worker = ([\d.]+)', out).group(1))
+  assert ratio == pytest.approx(rates[1] / rates[0], abs=0.01)

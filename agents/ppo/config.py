@@ -15,7 +15,10 @@ class PPOConfig:
       10 passes of 32 minibatches take 320 Adam steps per 4,096-step batch, as
       cleanrl's and Stable-Baselines3's MuJoCo settings do per 2,048; with 4 of
       4 (16 steps) PPO moved too little per sample to find the regrasp in 5 M
-      steps (README, "The shipped run").
+      steps (README, "The shipped run"). The price is the learner's time, more
+      than a third of each iteration on 2 cores; the cheaper updates tried (2 of
+      64, or 64-64 networks) did not find the gait (README, "What a cheaper
+      update costs").
     learning_rate: Adam's step size.
     max_grad_norm: global gradient norm clipping.
     discount: gamma.
