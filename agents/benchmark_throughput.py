@@ -73,6 +73,9 @@ def measure(num_workers, config, task_kwargs):
 
 def main(argv):
   del argv  # Unused.
+  if _UNROLL_LENGTH.value % _NUM_MINIBATCHES.value:
+    sys.exit(f'error: --unroll_length ({_UNROLL_LENGTH.value}) must divide into '
+             f'--num_minibatches ({_NUM_MINIBATCHES.value}) minibatches')
   ray.init(num_cpus=os.cpu_count(), include_dashboard=False, log_to_driver=False,
            logging_level='ERROR')
   config = config_module.PPOConfig(

@@ -191,3 +191,10 @@ def test_the_throughput_benchmark_reports_both_settings_and_their_ratio():
   assert len(shares) == 2 and all(0 < s < 100 for s in shares)
   ratio = float(re.search(r'2 workers / 1 worker = ([\d.]+)', out).group(1))
   assert ratio == pytest.approx(rates[1] / rates[0], abs=0.01)
+
+
+def test_the_benchmark_refuses_minibatches_that_do_not_divide_the_batch():
+  result = run('benchmark_throughput.py', '--unroll_length', '100', '--num_minibatches', '32')
+  assert result.returncode != 0
+  assert result.stderr.strip().splitlines()[-1] == (
+      'error: --unroll_length (100) must divide into --num_minibatches (32) minibatches')
