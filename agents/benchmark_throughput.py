@@ -5,7 +5,9 @@
 Each setting runs the real training loop (Ray workers, Acme loops, the learner)
 for a few iterations after one warm-up iteration (JIT compilation, grasp banks)
 and reports environment steps per second of wall time. The learner's share is
-the time in the learner's update over the whole iteration.
+the time the loop spends outside waiting for the workers, the learner's update
+above all, over the whole iteration; with --policy_lag 1 the workers collect
+during the update, and the share is what of it they did not hide.
 """
 
 import os
@@ -37,11 +39,12 @@ _DEFAULTS = config_module.PPOConfig()
 # The update's cost grows with its passes and the networks' widths: what to time.
 _NUM_EPOCHS = flags.DEFINE_integer('num_epochs', _DEFAULTS.num_epochs, 'Passes over each batch, as in run_ppo.py.')
 _NUM_MINIBATCHES = flags.DEFINE_integer('num_minibatches', _DEFAULTS.num_minibatches, 'Minibatches per pass, as in run_ppo.py.')
+_POLICY_LAG = flags.DEFINE_integer('policy_lag', _DEFAULTS.policy_lag, 'Collect, then learn (0), or collect the next batch while learning (1), as in run_ppo.py.')
 _HIDDEN_SIZES = flags.DEFINE_list('hidden_sizes', [str(h) for h in _DEFAULTS.hidden_sizes], 'MLP widths, as in run_ppo.py.')
 
 
 def measure(num_workers, config, task_kwargs):
-  """Returns (env steps per second, learner share) of `num_workers` workers."""
+  """Env steps/s, shares of wall time learning and not collecting, steps/s collecting."""
   probe = suite.load('hand', _TASK.value, task_kwargs=dict(task_kwargs, init='fixed'))
   keys = collection.observation_keys(probe)
   size = sum(int(np.prod(probe.observation_spec()[k].shape)) for k in keys)
@@ -51,28 +54,31 @@ def measure(num_workers, config, task_kwargs):
              for i in range(num_workers)]
   nets = networks_module.make_networks(actions, config.hidden_sizes, config.initial_log_std,
                                        finger_shared=config.finger_shared)
-  learner = learning.PPOLearner(nets, config, size, seed=0, iterator=None)
-  steps = seconds = learn = 0.0
+  names = ('params', 'observation_statistics', 'return_statistics')
+  batches = collection.Batches(
+      workers, lambda: dict(zip(names, learner.get_variables(names))), 0, config.policy_lag)
+  learner = learning.PPOLearner(nets, config, size, seed=0, iterator=batches)
+  steps = seconds = learn = collect = 0.0
   for iteration in range(_ITERATIONS.value + 1):
     start = time.time()
-    variables = ray.put(dict(zip(
-        ('params', 'observation_statistics', 'return_statistics'),
-        learner.get_variables(['params', 'observation_statistics', 'return_statistics']))))
-    results = ray.get([w.collect.remote(variables, iteration) for w in workers])
-    segments = {k: np.stack([r['segment'][k] for r in results]) for k in results[0]['segment']}
-    learn_start = time.time()
-    learner.learn(segments)
+    learner.step()
     if iteration:  # The first iteration compiles and loads: not timed.
-      learn += time.time() - learn_start
+      learn += time.time() - start - batches.wait_s
+      collect += batches.collect_s
       seconds += time.time() - start
       steps += num_workers * config.unroll_length
   for worker in workers:
     ray.kill(worker)
-  return steps / seconds, learn / seconds
+  return dict(rate=steps / seconds, learner=learn / seconds,
+              idle=max(0.0, 1.0 - collect / seconds), collecting=steps / collect)
 
 
 def main(argv):
   del argv  # Unused.
+  try:
+    collection.check_policy_lag(_POLICY_LAG.value)
+  except ValueError as e:
+    sys.exit(f'error: {e}')
   if _UNROLL_LENGTH.value % _NUM_MINIBATCHES.value:
     sys.exit(f'error: --unroll_length ({_UNROLL_LENGTH.value}) must divide into '
              f'--num_minibatches ({_NUM_MINIBATCHES.value}) minibatches')
@@ -80,20 +86,22 @@ def main(argv):
            logging_level='ERROR')
   config = config_module.PPOConfig(
       unroll_length=_UNROLL_LENGTH.value, num_epochs=_NUM_EPOCHS.value,
-      num_minibatches=_NUM_MINIBATCHES.value,
+      num_minibatches=_NUM_MINIBATCHES.value, policy_lag=_POLICY_LAG.value,
       hidden_sizes=tuple(int(h) for h in _HIDDEN_SIZES.value),
       finger_shared=_FINGER_SHARED.value)
   task_kwargs = dict(drop_penalty=50.0)
-  one, one_share = measure(1, config, task_kwargs)
-  two, two_share = measure(2, config, task_kwargs)
+  one, two = (measure(n, config, task_kwargs) for n in (1, 2))
   print(f'{_TASK.value}, {os.cpu_count()} CPUs, {_ITERATIONS.value} iterations of '
         f'{config.unroll_length} steps per worker, '
         f'{"finger-shared policy" if config.finger_shared else "one MLP"}, '
         f'{"-".join(map(str, config.hidden_sizes))} wide, {config.num_epochs} passes of '
-        f'{config.num_minibatches} minibatches:')
-  print(f'  1 worker : {one:7.0f} env steps/s, learner {one_share:.1%} of wall time')
-  print(f'  2 workers: {two:7.0f} env steps/s, learner {two_share:.1%} of wall time')
-  print(f'  2 workers / 1 worker = {two / one:.2f}')
+        f'{config.num_minibatches} minibatches, policy lag {config.policy_lag}:')
+  for name, m in (('1 worker ', one), ('2 workers', two)):
+    print(f'  {name}: {m["rate"]:7.0f} env steps/s, learner {m["learner"]:.1%} of wall time, '
+          f'workers idle {m["idle"]:.1%}')
+  print(f'  2 workers / 1 worker = {two["rate"] / one["rate"]:.2f}')
+  # The workers' own collecting time: how the actors scale, the learner aside.
+  print(f'  collecting: 2 workers / 1 worker = {two["collecting"] / one["collecting"]:.2f}')
   ray.shutdown()
 
 

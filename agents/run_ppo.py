@@ -62,6 +62,7 @@ _PROGRESS = flags.DEFINE_bool('progress', True, 'Show a progress bar.')
 _UNROLL_LENGTH = flags.DEFINE_integer('unroll_length', _DEFAULTS.unroll_length, 'Steps per worker per iteration.')
 _NUM_EPOCHS = flags.DEFINE_integer('num_epochs', _DEFAULTS.num_epochs, 'Passes over each batch.')
 _NUM_MINIBATCHES = flags.DEFINE_integer('num_minibatches', _DEFAULTS.num_minibatches, 'Minibatches per pass.')
+_POLICY_LAG = flags.DEFINE_integer('policy_lag', _DEFAULTS.policy_lag, 'Updates by which the workers\' policy trails the learner\'s: 0 collects, then learns; 1 collects the next batch while learning from this one.')
 _LEARNING_RATE = flags.DEFINE_float('learning_rate', _DEFAULTS.learning_rate, 'Adam step size.')
 _MAX_GRAD_NORM = flags.DEFINE_float('max_grad_norm', _DEFAULTS.max_grad_norm, 'Gradient norm clip.')
 _DISCOUNT = flags.DEFINE_float('discount', _DEFAULTS.discount, 'Discount gamma.')
@@ -90,7 +91,8 @@ def fail(message):
 def flag_config():
   return config_module.PPOConfig(
       unroll_length=_UNROLL_LENGTH.value, num_epochs=_NUM_EPOCHS.value,
-      num_minibatches=_NUM_MINIBATCHES.value, learning_rate=_LEARNING_RATE.value,
+      num_minibatches=_NUM_MINIBATCHES.value, policy_lag=_POLICY_LAG.value,
+      learning_rate=_LEARNING_RATE.value,
       max_grad_norm=_MAX_GRAD_NORM.value, discount=_DISCOUNT.value,
       gae_lambda=_GAE_LAMBDA.value, clip_epsilon=_CLIP_EPSILON.value,
       entropy_cost=_ENTROPY_COST.value, value_cost=_VALUE_COST.value,
@@ -183,6 +185,10 @@ def main(argv):
     fail(f'--noise_exponent must be >= 0 (0 white, 1 pink), got {config.noise_exponent}')
   if not 0.0 <= settings.get('clone', {}).get('sgs_fraction', 0.0) <= 1.0:
     fail(f'--clone_sgs_fraction must be in [0, 1], got {settings["clone"]["sgs_fraction"]}')
+  try:
+    collection.check_policy_lag(config.policy_lag)
+  except ValueError as e:
+    fail(e)
   if batch_size % config.num_minibatches:
     fail(f'workers x unroll_length ({batch_size}) must divide into '
          f'{config.num_minibatches} minibatches')
@@ -205,23 +211,14 @@ def main(argv):
   progress = dict(iteration=0, env_steps=0, wall_time_s=0.0)
   if saved:
     progress = {k: saved[k] for k in progress}
-  iteration_info = {}
-
-  def batches():
-    while True:
-      variables = dict(zip(
-          ('params', 'observation_statistics', 'return_statistics'),
-          learner.get_variables(['params', 'observation_statistics', 'return_statistics'])))
-      shared = ray.put(variables)
-      results = ray.get([w.collect.remote(shared, progress['iteration'])
-                         for w in workers])
-      iteration_info['episodes'] = [e for r in results for e in r['episodes']]
-      iteration_info['collect_s'] = max(r['seconds'] for r in results)
-      yield {k: np.stack([r['segment'][k] for r in results])
-             for k in results[0]['segment']}
+  variable_names = ('params', 'observation_statistics', 'return_statistics')
+  batches = collection.Batches(
+      workers, lambda: dict(zip(variable_names, learner.get_variables(variable_names))),
+      progress['iteration'], config.policy_lag,
+      saved.get('pending_variables') if saved else None)
 
   learner = learning.PPOLearner(networks, config, observation_size,
-                                settings['seed'], iterator=batches(),
+                                settings['seed'], iterator=batches,
                                 policy_input_size=policy_size)
   if saved:
     learner.restore(saved['learner'])
@@ -250,7 +247,9 @@ def main(argv):
 
   def checkpoint():
     checkpoints.save(run_dir / 'checkpoints', progress['iteration'],
-                     dict(progress, learner=learner.save()), keep=_KEEP_CHECKPOINTS.value)
+                     dict(progress, learner=learner.save(),
+                          pending_variables=batches.pending_variables),
+                     keep=_KEEP_CHECKPOINTS.value)
     run_logs.plot(run_dir / 'metrics.csv', run_dir / 'learning_curve.png',
                   f'{settings["task"]} ({settings["init"]})')
 
@@ -266,7 +265,7 @@ def main(argv):
     progress['iteration'] += 1
     progress['env_steps'] += batch_size
     progress['wall_time_s'] += seconds
-    episodes = iteration_info['episodes']
+    episodes = batches.episodes
     mean = lambda key: float(np.mean([e[key] for e in episodes])) if episodes else math.nan
     if episodes:
       last_return = mean('episode_return')
@@ -276,8 +275,8 @@ def main(argv):
         rotation_fingertips_rad=mean('rotation_fingertips_rad'),
         drop_rate=mean('dropped'), episode_length=mean('steps'),
         regrasps=mean('regrasps'),
-        collect_s=iteration_info['collect_s'],
-        learn_s=seconds - iteration_info['collect_s'], **learner.last_metrics))
+        collect_s=batches.collect_s,
+        learn_s=seconds - batches.wait_s, **learner.last_metrics))
     bar.update(batch_size)
     bar.set_postfix(sps=f'{batch_size / seconds:.0f}', ret=f'{last_return:.1f}',
                     rot=f'{mean("rotation_rad"):.2f}')

@@ -51,7 +51,8 @@ def test_smoke_run_writes_metrics_checkpoints_and_plot(tmp_path, workers, init, 
 
 
 @pytest.mark.parametrize('exploration', [
-    [], ['--noise_exponent', '1', '--novelty_cost', '0.1']])  # Pink noise, a novelty bonus.
+    [], ['--noise_exponent', '1', '--novelty_cost', '0.1'],  # Pink noise, a novelty bonus.
+    ['--policy_lag', '1']])  # The checkpoint holds the variables of the batch under way.
 def test_resume_reproduces_the_uninterrupted_run(tmp_path, exploration):
   whole, split = tmp_path / 'whole', tmp_path / 'split'
   args = ['--num_workers', '2', *exploration, *TINY]
@@ -162,6 +163,8 @@ def test_bad_input_gives_one_line_errors(tmp_path):
                       str(tmp_path / 'h')), '--finger_index needs the finger-shared policy')
   _one_line_error(run('run_ppo.py', '--task', 'gait_sphere_y', '--finger_index', '--run_dir',
                       str(tmp_path / 'i')), '--finger_index needs the finger-shared policy')
+  _one_line_error(run('run_ppo.py', '--policy_lag', '2', '--run_dir', str(tmp_path / 'j')),
+                  '--policy_lag must be 0 (collect, then learn) or 1')
   _one_line_error(run('run_ppo.py', '--resume', '--run_dir', str(tmp_path / 'missing')),
                   'no config.json')
   _one_line_error(run('evaluate.py', '--run', str(tmp_path / 'missing')), 'no run directory')
@@ -179,18 +182,23 @@ def test_bad_input_gives_one_line_errors(tmp_path):
                   'already holds a run')
 
 
-def test_the_throughput_benchmark_reports_both_settings_and_their_ratio():
+@pytest.mark.parametrize('policy_lag', [0, 1])
+def test_the_throughput_benchmark_reports_both_settings_and_their_ratio(policy_lag):
   result = run('benchmark_throughput.py', '--iterations', '1', '--unroll_length', '128',
-               '--num_epochs', '2', '--num_minibatches', '2', '--hidden_sizes', '32,32')
+               '--num_epochs', '2', '--num_minibatches', '2', '--hidden_sizes', '32,32',
+               '--policy_lag', str(policy_lag))
   assert result.returncode == 0, result.stderr[-3000:]
   out = result.stdout
-  assert '32-32 wide, 2 passes of 2 minibatches' in out
+  assert f'32-32 wide, 2 passes of 2 minibatches, policy lag {policy_lag}' in out
   rates = [float(m) for m in re.findall(r'(\d+) env steps/s, learner', out)]
   shares = [float(m) for m in re.findall(r'learner ([\d.]+)% of wall time', out)]
   assert len(rates) == 2 and all(r > 0 for r in rates)
   assert len(shares) == 2 and all(0 < s < 100 for s in shares)
+  idle = [float(m) for m in re.findall(r'workers idle ([\d.]+)%', out)]
+  assert len(idle) == 2 and all(0 <= s < 100 for s in idle)
   ratio = float(re.search(r'2 workers / 1 worker = ([\d.]+)', out).group(1))
   assert ratio == pytest.approx(rates[1] / rates[0], abs=0.01)
+  assert float(re.search(r'collecting: 2 workers / 1 worker = ([\d.]+)', out).group(1)) > 0
 
 
 def test_the_benchmark_refuses_minibatches_that_do_not_divide_the_batch():

@@ -113,3 +113,57 @@ class Worker:
 
 
 RemoteWorker = ray.remote(num_cpus=1)(Worker)
+
+
+def check_policy_lag(policy_lag):
+  if policy_lag not in (0, 1):
+    raise ValueError(f'--policy_lag must be 0 (collect, then learn) or 1 (collect the next '
+                     f'batch while learning), got {policy_lag}')
+
+
+class Batches:
+  """The learner's iterator: each iteration's segments from all the workers.
+
+  With `policy_lag` 0 the workers collect with the learner's latest variables,
+  then wait while it learns. With 1 they collect the next iteration while the
+  learner learns from this one, with the variables it had before this update:
+  collecting and learning overlap, and each batch is one update old when it is
+  learned (PPO's ratio is still to the policy that chose the actions, as in
+  APPO). `pending_variables` are then the variables of the batch under way,
+  which a checkpoint keeps so that a resumed run collects what the
+  uninterrupted one would have.
+  """
+
+  def __init__(self, workers, variables, iteration, policy_lag, pending_variables=None):
+    check_policy_lag(policy_lag)
+    self._workers = workers
+    self._variables = variables  # () -> the learner's variables, as the actors take them.
+    self._iteration = iteration  # The iteration whose batch is collected next.
+    self._lag = policy_lag
+    self.pending_variables = pending_variables
+    self._pending = None
+    self.episodes, self.collect_s, self.wait_s = [], 0.0, 0.0
+
+  def _launch(self, variables):
+    if self._lag:
+      self.pending_variables = variables
+    shared = ray.put(variables)
+    self._pending = [w.collect.remote(shared, self._iteration) for w in self._workers]
+    self._iteration += 1
+
+  def __iter__(self):
+    return self
+
+  def __next__(self):
+    if self._pending is None:  # The first batch, or every batch without lag.
+      self._launch(self.pending_variables if self._lag and self.pending_variables
+                   else self._variables())
+    start = time.time()
+    results = ray.get(self._pending)
+    self.wait_s = time.time() - start
+    self._pending = None
+    if self._lag:
+      self._launch(self._variables())  # Collected while the learner learns from `results`.
+    self.episodes = [e for r in results for e in r['episodes']]
+    self.collect_s = max(r['seconds'] for r in results)
+    return {k: np.stack([r['segment'][k] for r in results]) for k in results[0]['segment']}

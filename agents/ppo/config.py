@@ -19,6 +19,12 @@ class PPOConfig:
       than a third of each iteration on 2 cores; the cheaper updates tried (2 of
       64, or 64-64 networks) did not find the gait (README, "What a cheaper
       update costs").
+    policy_lag: updates by which the workers' policy trails the learner's. 0:
+      the workers collect with the latest parameters, then idle while the
+      learner updates. 1: they collect the next batch during the update, with
+      the parameters from before it (`agents/ppo/collection.py`), so the
+      learner's time no longer stops collection; each batch is one update old
+      when it is learned.
     learning_rate: Adam's step size.
     max_grad_norm: global gradient norm clipping.
     discount: gamma.
@@ -64,6 +70,7 @@ class PPOConfig:
   unroll_length: int = 2048
   num_epochs: int = 10
   num_minibatches: int = 32
+  policy_lag: int = 0
   learning_rate: float = 3e-4
   max_grad_norm: float = 0.5
   discount: float = 0.99

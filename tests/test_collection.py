@@ -1,0 +1,85 @@
+"""The workers' batches: what each iteration collects, with and without policy lag, on Ray."""
+
+import jax
+import numpy as np
+import pytest
+import ray
+
+from agents.ppo import collection
+from agents.ppo import config as config_module
+from agents.ppo import networks
+from agents.ppo import normalization
+
+TASK, TASK_KWARGS = 'gait_sphere_z', dict(init='fixed', drop_penalty=50.0)
+CONFIG = config_module.PPOConfig(unroll_length=64, hidden_sizes=(16, 16))
+OBSERVATION_SIZE = 65  # The hand's observables of the z-axis tasks.
+
+
+@pytest.fixture(scope='module')
+def workers():
+  ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False, logging_level='ERROR')
+  yield [collection.RemoteWorker.remote(TASK, TASK_KWARGS, CONFIG, 0, i) for i in range(2)]
+  ray.shutdown()
+
+
+def _variables(seed):
+  """Distinct policies: each gives its own actions and log-probabilities."""
+  nets = networks.make_networks(15, CONFIG.hidden_sizes, CONFIG.initial_log_std)
+  params = nets.init(jax.random.PRNGKey(seed), np.zeros(OBSERVATION_SIZE, np.float32))
+  params = jax.tree.map(lambda p: np.asarray(p) + 0.3 * np.random.RandomState(seed).normal(
+      size=p.shape), params)
+  return dict(params=params, return_statistics=None,
+              observation_statistics=normalization.RunningStatistics.zeros(OBSERVATION_SIZE))
+
+
+class _Learner:
+  """The variables a learner would hand out: new ones after each update."""
+
+  def __init__(self, variables):
+    self._variables = iter(variables)
+    self.update()
+
+  def update(self):
+    self.current = next(self._variables)
+
+
+def _collect(workers, policy_lag, variables, iterations=3):
+  """The batches of `iterations` iterations, each followed by an update."""
+  learner = _Learner(variables)
+  batches = collection.Batches(workers, lambda: learner.current, 0, policy_lag)
+  collected = []
+  for _ in range(iterations):
+    collected.append(next(batches))
+    learner.update()
+  return collected
+
+
+def test_a_lagged_batch_is_collected_with_the_variables_from_before_the_last_update(workers):
+  a, b, c, d = (_variables(seed) for seed in range(4))
+  lagged = _collect(workers, 1, [a, b, c, d])
+  assert [batch['log_prob'].shape for batch in lagged] == [(2, 64)] * 3
+  # Lagged, the batches hold what the learner's variables of one update before
+  # (a, then a, then b) collect without lag.
+  for lag_batch, batch in zip(lagged, _collect(workers, 0, [a, a, b, c])):
+    for key in ('observation', 'action', 'log_prob', 'reward'):
+      np.testing.assert_array_equal(lag_batch[key], batch[key])
+  # Without lag the second batch would already take the updated variables.
+  latest = _collect(workers, 0, [a, b, c, d])
+  np.testing.assert_array_equal(latest[0]['action'], lagged[0]['action'])
+  assert not np.allclose(latest[1]['log_prob'], lagged[1]['log_prob'])
+
+
+def test_a_resumed_lagged_collection_starts_from_the_pending_variables(workers):
+  first, second = _variables(0), _variables(1)
+  whole = collection.Batches(workers, iter([first, first, second]).__next__, 0, 1)
+  next(whole)
+  pending = whole.pending_variables  # What a checkpoint after one iteration keeps.
+  expected = next(whole)
+  # The resumed learner has updated once: it holds `second`, the batch under way `first`.
+  resumed = collection.Batches(workers, iter([second, second]).__next__, 1, 1, pending)
+  np.testing.assert_array_equal(next(resumed)['log_prob'], expected['log_prob'])
+
+
+def test_policy_lags_other_than_0_and_1_are_refused():
+  with pytest.raises(ValueError, match='--policy_lag must be 0 .* or 1 .* got 2'):
+    collection.Batches([], dict, 0, 2)
