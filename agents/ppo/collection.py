@@ -1,8 +1,9 @@
 """Parallel experience collection: one Acme EnvironmentLoop per Ray worker.
 
-Each iteration every worker takes the learner's latest variables, reseeds its
-environment and its action noise from (seed, worker, iteration), resets, and
-runs episodes until it holds `unroll_length` steps; the episode under way when
+Each iteration every worker takes the learner's variables (`Batches` says
+which), reseeds its environment and its action noise from (seed, worker,
+iteration), resets, and runs episodes until it holds `unroll_length` steps;
+the episode under way when
 the budget runs out is cut (and bootstrapped by the actor). So an iteration's
 data depends only on the variables and the seeds: a run resumed from a
 checkpoint collects exactly what the uninterrupted run would have.

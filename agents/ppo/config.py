@@ -24,7 +24,8 @@ class PPOConfig:
       learner updates. 1: they collect the next batch during the update, with
       the parameters from before it (`agents/ppo/collection.py`), so the
       learner's time no longer stops collection; each batch is one update old
-      when it is learned.
+      when it is learned. It pays where the learner has cores of its own; on 2
+      cores the learner takes its core from the workers (README, "Speed").
     learning_rate: Adam's step size.
     max_grad_norm: global gradient norm clipping.
     discount: gamma.
