@@ -54,9 +54,8 @@ def measure(num_workers, config, task_kwargs):
              for i in range(num_workers)]
   nets = networks_module.make_networks(actions, config.hidden_sizes, config.initial_log_std,
                                        finger_shared=config.finger_shared)
-  names = ('params', 'observation_statistics', 'return_statistics')
   batches = collection.Batches(
-      workers, lambda: dict(zip(names, learner.get_variables(names))), 0, config.policy_lag)
+      workers, lambda: collection.actor_variables(learner), 0, config.policy_lag)
   learner = learning.PPOLearner(nets, config, size, seed=0, iterator=batches)
   steps = seconds = learn = collect = 0.0
   for iteration in range(_ITERATIONS.value + 1):

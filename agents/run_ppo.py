@@ -211,9 +211,8 @@ def main(argv):
   progress = dict(iteration=0, env_steps=0, wall_time_s=0.0)
   if saved:
     progress = {k: saved[k] for k in progress}
-  variable_names = ('params', 'observation_statistics', 'return_statistics')
   batches = collection.Batches(
-      workers, lambda: dict(zip(variable_names, learner.get_variables(variable_names))),
+      workers, lambda: collection.actor_variables(learner),
       progress['iteration'], config.policy_lag,
       saved.get('pending_variables') if saved else None)
 

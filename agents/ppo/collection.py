@@ -116,6 +116,15 @@ class Worker:
 RemoteWorker = ray.remote(num_cpus=1)(Worker)
 
 
+# What an actor takes from the learner (`acting.PPOActor.update`).
+VARIABLE_NAMES = ('params', 'observation_statistics', 'return_statistics')
+
+
+def actor_variables(source):
+  """A VariableSource's variables for the actors, as one dict to send them."""
+  return dict(zip(VARIABLE_NAMES, source.get_variables(VARIABLE_NAMES)))
+
+
 def check_policy_lag(policy_lag):
   if policy_lag not in (0, 1):
     raise ValueError(f'--policy_lag must be 0 (collect, then learn) or 1 (collect the next '
@@ -157,8 +166,8 @@ class Batches:
 
   def __next__(self):
     if self._pending is None:  # The first batch, or every batch without lag.
-      self._launch(self.pending_variables if self._lag and self.pending_variables
-                   else self._variables())
+      resumed = self._lag and self.pending_variables is not None
+      self._launch(self.pending_variables if resumed else self._variables())
     start = time.time()
     results = ray.get(self._pending)
     self.wait_s = time.time() - start
