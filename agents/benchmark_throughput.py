@@ -41,6 +41,7 @@ _NUM_EPOCHS = flags.DEFINE_integer('num_epochs', _DEFAULTS.num_epochs, 'Passes o
 _NUM_MINIBATCHES = flags.DEFINE_integer('num_minibatches', _DEFAULTS.num_minibatches, 'Minibatches per pass, as in run_ppo.py.')
 _POLICY_LAG = flags.DEFINE_integer('policy_lag', _DEFAULTS.policy_lag, 'Collect, then learn (0), or collect the next batch while learning (1), as in run_ppo.py.')
 _HIDDEN_SIZES = flags.DEFINE_list('hidden_sizes', [str(h) for h in _DEFAULTS.hidden_sizes], 'MLP widths, as in run_ppo.py.')
+_BFLOAT16_MATMULS = flags.DEFINE_bool('bfloat16_matmuls', _DEFAULTS.bfloat16_matmuls, 'The MLPs\' matmuls in bfloat16, as in run_ppo.py.')
 
 
 def measure(num_workers, config, task_kwargs):
@@ -53,7 +54,8 @@ def measure(num_workers, config, task_kwargs):
   workers = [collection.RemoteWorker.remote(_TASK.value, task_kwargs, config, 0, i)
              for i in range(num_workers)]
   nets = networks_module.make_networks(actions, config.hidden_sizes, config.initial_log_std,
-                                       finger_shared=config.finger_shared)
+                                       finger_shared=config.finger_shared,
+                                       bfloat16=config.bfloat16_matmuls)
   batches = collection.Batches(
       workers, lambda: collection.actor_variables(learner), 0, config.policy_lag)
   learner = learning.PPOLearner(nets, config, size, seed=0, iterator=batches)
@@ -87,14 +89,15 @@ def main(argv):
       unroll_length=_UNROLL_LENGTH.value, num_epochs=_NUM_EPOCHS.value,
       num_minibatches=_NUM_MINIBATCHES.value, policy_lag=_POLICY_LAG.value,
       hidden_sizes=tuple(int(h) for h in _HIDDEN_SIZES.value),
-      finger_shared=_FINGER_SHARED.value)
+      bfloat16_matmuls=_BFLOAT16_MATMULS.value, finger_shared=_FINGER_SHARED.value)
   task_kwargs = dict(drop_penalty=50.0)
   one, two = (measure(n, config, task_kwargs) for n in (1, 2))
   print(f'{_TASK.value}, {os.cpu_count()} CPUs, {_ITERATIONS.value} iterations of '
         f'{config.unroll_length} steps per worker, '
         f'{"finger-shared policy" if config.finger_shared else "one MLP"}, '
         f'{"-".join(map(str, config.hidden_sizes))} wide, {config.num_epochs} passes of '
-        f'{config.num_minibatches} minibatches, policy lag {config.policy_lag}:')
+        f'{config.num_minibatches} minibatches, policy lag {config.policy_lag}'
+        f'{", bfloat16 matmuls" if config.bfloat16_matmuls else ""}:')
   for name, m in (('1 worker ', one), ('2 workers', two)):
     print(f'  {name}: {m["rate"]:7.0f} env steps/s, learner {m["learner"]:.1%} of wall time, '
           f'workers idle {m["idle"]:.1%}')

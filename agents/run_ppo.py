@@ -72,6 +72,7 @@ _ENTROPY_COST = flags.DEFINE_float('entropy_cost', _DEFAULTS.entropy_cost, 'Entr
 _VALUE_COST = flags.DEFINE_float('value_cost', _DEFAULTS.value_cost, 'Value loss weight.')
 _NORMALIZE_VALUES = flags.DEFINE_bool('normalize_values', _DEFAULTS.normalize_values, 'Learn standardised returns.')
 _HIDDEN_SIZES = flags.DEFINE_list('hidden_sizes', [str(h) for h in _DEFAULTS.hidden_sizes], 'MLP widths.')
+_BFLOAT16_MATMULS = flags.DEFINE_bool('bfloat16_matmuls', _DEFAULTS.bfloat16_matmuls, 'The MLPs\' matmuls in bfloat16 (float32 results and weights): a faster update on CPUs with AMX.')
 _FINGER_SHARED = flags.DEFINE_bool('finger_shared', None, 'One policy MLP for the five fingers, each acting on its own view of the hand (agents/ppo/fingers.py); z-axis tasks only. Default: on for z-axis tasks, off for the others.')
 _FINGER_INDEX = flags.DEFINE_bool('finger_index', _DEFAULTS.finger_index, 'With the finger-shared policy, each finger also sees its index, so the fingers can take turns.')
 _INITIAL_LOG_STD = flags.DEFINE_float('initial_log_std', _DEFAULTS.initial_log_std, 'Initial policy log std.')
@@ -98,6 +99,7 @@ def flag_config():
       entropy_cost=_ENTROPY_COST.value, value_cost=_VALUE_COST.value,
       normalize_values=_NORMALIZE_VALUES.value,
       hidden_sizes=tuple(int(h) for h in _HIDDEN_SIZES.value),
+      bfloat16_matmuls=_BFLOAT16_MATMULS.value,
       finger_shared=bool(_FINGER_SHARED.value),
       finger_index=_FINGER_INDEX.value,
       initial_log_std=_INITIAL_LOG_STD.value, noise_exponent=_NOISE_EXPONENT.value,
@@ -207,7 +209,7 @@ def main(argv):
   # 4. The learner, fed by the workers one iteration at a time.
   networks = networks_module.make_networks(
       action_size, config.hidden_sizes, config.initial_log_std, policy_size,
-      config.finger_shared, config.finger_index)
+      config.finger_shared, config.finger_index, config.bfloat16_matmuls)
   progress = dict(iteration=0, env_steps=0, wall_time_s=0.0)
   if saved:
     progress = {k: saved[k] for k in progress}

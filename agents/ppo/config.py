@@ -37,6 +37,11 @@ class PPOConfig:
     normalize_values: learn the value of returns standardised by running
       statistics (the value head's output is de-normalised for GAE).
     hidden_sizes: widths of the policy's and the value's MLP layers.
+    bfloat16_matmuls: the MLPs' matmuls take bfloat16 operands (float32
+      results; weights, Adam and everything else stay float32), which this
+      machine's CPU (AMX) runs about 3 times faster in both passes
+      (`agents/ppo/layers.py`); the update then takes about two thirds of the
+      time (README, "Speed"). TPUs round float32 matmuls so by default.
     finger_shared: one policy MLP for all five fingers, each finger's actions
       from its own view of the hand in its own frame (`agents/ppo/fingers.py`):
       the z-axis tasks' symmetry under a turn of 72 degrees, built in, so that a
@@ -82,6 +87,7 @@ class PPOConfig:
   normalize_advantages: bool = True
   normalize_values: bool = False
   hidden_sizes: tuple = (256, 256)
+  bfloat16_matmuls: bool = False
   finger_shared: bool = False
   finger_index: bool = False
   initial_log_std: float = -1.0
