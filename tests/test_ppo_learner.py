@@ -76,9 +76,12 @@ def _batch(rng, workers=2, steps=64, observation_size=6, action_size=3):
       end=np.tile(np.arange(steps) % 16 == 15, (workers, 1)))
 
 
-def test_one_update_lowers_the_loss_on_a_fixed_batch():
-  config = config_module.PPOConfig(num_minibatches=1, num_epochs=1, hidden_sizes=(32, 32))
-  nets = networks.make_networks(3, config.hidden_sizes, config.initial_log_std)
+@pytest.mark.parametrize('bfloat16', [False, True])
+def test_one_update_lowers_the_loss_on_a_fixed_batch(bfloat16):
+  config = config_module.PPOConfig(num_minibatches=1, num_epochs=1, hidden_sizes=(32, 32),
+                                   bfloat16_matmuls=bfloat16)
+  nets = networks.make_networks(3, config.hidden_sizes, config.initial_log_std,
+                                bfloat16=bfloat16)
   learner = learning.PPOLearner(nets, config, 6, seed=0, iterator=None)
   rng = np.random.RandomState(2)
   segments = _batch(rng)
