@@ -45,7 +45,7 @@ _BFLOAT16_MATMULS = flags.DEFINE_bool('bfloat16_matmuls', _DEFAULTS.bfloat16_mat
 
 
 def measure(num_workers, config, task_kwargs):
-  """Env steps/s, shares of wall time learning and not collecting, steps/s collecting."""
+  """Env steps/s, shares of wall time learning and not collecting, steps/s collecting, s per update."""
   probe = suite.load('hand', _TASK.value, task_kwargs=dict(task_kwargs, init='fixed'))
   keys = collection.observation_keys(probe)
   size = sum(int(np.prod(probe.observation_spec()[k].shape)) for k in keys)
@@ -71,7 +71,8 @@ def measure(num_workers, config, task_kwargs):
   for worker in workers:
     ray.kill(worker)
   return dict(rate=steps / seconds, learner=learn / seconds,
-              idle=max(0.0, 1.0 - collect / seconds), collecting=steps / collect)
+              idle=max(0.0, 1.0 - collect / seconds), collecting=steps / collect,
+              update=learn / _ITERATIONS.value)
 
 
 def main(argv):
@@ -99,8 +100,8 @@ def main(argv):
         f'{config.num_minibatches} minibatches, policy lag {config.policy_lag}'
         f'{", bfloat16 matmuls" if config.bfloat16_matmuls else ""}:')
   for name, m in (('1 worker ', one), ('2 workers', two)):
-    print(f'  {name}: {m["rate"]:7.0f} env steps/s, learner {m["learner"]:.1%} of wall time, '
-          f'workers idle {m["idle"]:.1%}')
+    print(f'  {name}: {m["rate"]:7.0f} env steps/s, learner {m["learner"]:.1%} of wall time '
+          f'({m["update"]:.2f} s per iteration), workers idle {m["idle"]:.1%}')
   print(f'  2 workers / 1 worker = {two["rate"] / one["rate"]:.2f}')
   # The workers' own collecting time: how the actors scale, the learner aside.
   print(f'  collecting: 2 workers / 1 worker = {two["collecting"] / one["collecting"]:.2f}')

@@ -52,7 +52,8 @@ def test_smoke_run_writes_metrics_checkpoints_and_plot(tmp_path, workers, init, 
 
 @pytest.mark.parametrize('exploration', [
     [], ['--noise_exponent', '1', '--novelty_cost', '0.1'],  # Pink noise, a novelty bonus.
-    ['--policy_lag', '1']])  # The checkpoint holds the variables of the batch under way.
+    # The checkpoint holds the variables of the batch under way; config.json the matmuls.
+    ['--policy_lag', '1', '--bfloat16_matmuls']])
 def test_resume_reproduces_the_uninterrupted_run(tmp_path, exploration):
   whole, split = tmp_path / 'whole', tmp_path / 'split'
   args = ['--num_workers', '2', *exploration, *TINY]
@@ -65,6 +66,20 @@ def test_resume_reproduces_the_uninterrupted_run(tmp_path, exploration):
     for column in ('env_steps', 'episode_return', 'loss', 'policy_loss', 'value_loss', 'approx_kl',
                    'novelty_bonus'):
       assert a[column] == b[column], (column, a['iteration'])
+
+
+def test_bfloat16_matmuls_change_the_first_update_by_rounding_only(tmp_path):
+  # The first batch is collected before any update, so it is the same batch.
+  first = {}
+  for name, flag in (('float32', '--nobfloat16_matmuls'), ('bfloat16', '--bfloat16_matmuls')):
+    result = run('run_ppo.py', '--num_steps', '256', '--num_workers', '1', flag,
+                 '--run_dir', str(tmp_path / name), *TINY)
+    assert result.returncode == 0, result.stderr[-3000:]
+    first[name] = rows(tmp_path / name)[0]
+  float32, bfloat16 = first['float32'], first['bfloat16']
+  assert float32['episode_return'] == bfloat16['episode_return']
+  assert float32['value_loss'] != bfloat16['value_loss']
+  assert float(bfloat16['value_loss']) == pytest.approx(float(float32['value_loss']), rel=0.05)
 
 
 def test_evaluate_prints_physical_metrics_as_json(tmp_path):
@@ -182,18 +197,22 @@ def test_bad_input_gives_one_line_errors(tmp_path):
                   'already holds a run')
 
 
-@pytest.mark.parametrize('policy_lag', [0, 1])
-def test_the_throughput_benchmark_reports_both_settings_and_their_ratio(policy_lag):
+@pytest.mark.parametrize('policy_lag,bfloat16', [(0, False), (1, False), (0, True)])
+def test_the_throughput_benchmark_reports_both_settings_and_their_ratio(policy_lag, bfloat16):
   result = run('benchmark_throughput.py', '--iterations', '1', '--unroll_length', '128',
                '--num_epochs', '2', '--num_minibatches', '2', '--hidden_sizes', '32,32',
-               '--policy_lag', str(policy_lag))
+               '--policy_lag', str(policy_lag),
+               '--bfloat16_matmuls' if bfloat16 else '--nobfloat16_matmuls')
   assert result.returncode == 0, result.stderr[-3000:]
   out = result.stdout
-  assert f'32-32 wide, 2 passes of 2 minibatches, policy lag {policy_lag}' in out
+  setting = f'32-32 wide, 2 passes of 2 minibatches, policy lag {policy_lag}'
+  assert setting + (', bfloat16 matmuls:' if bfloat16 else ':') in out
   rates = [float(m) for m in re.findall(r'(\d+) env steps/s, learner', out)]
   shares = [float(m) for m in re.findall(r'learner ([\d.]+)% of wall time', out)]
   assert len(rates) == 2 and all(r > 0 for r in rates)
   assert len(shares) == 2 and all(0 < s < 100 for s in shares)
+  updates = [float(m) for m in re.findall(r'\(([\d.]+) s per iteration\)', out)]
+  assert len(updates) == 2 and all(u > 0 for u in updates)
   idle = [float(m) for m in re.findall(r'workers idle ([\d.]+)%', out)]
   assert len(idle) == 2 and all(0 <= s < 100 for s in idle)
   ratio = float(re.search(r'2 workers / 1 worker = ([\d.]+)', out).group(1))
