@@ -111,6 +111,7 @@ class PPOActor(core.Actor):
     params, self._statistics, self._return_statistics = self._source.get_variables(
         ['params', 'observation_statistics', 'return_statistics'])
     self._policy = networks.NumpyPolicy(params, self._config.finger_shared,
-                                         self._config.finger_index)
+                                         self._config.finger_index,
+                                         self._config.bfloat16_matmuls)
     if self._deterministic:  # Acting alone needs only the policy's inputs.
       self._statistics = self._statistics.head(self._policy.input_size)

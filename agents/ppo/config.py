@@ -40,8 +40,9 @@ class PPOConfig:
     bfloat16_matmuls: the MLPs' matmuls take bfloat16 operands (float32
       results; weights, Adam and everything else stay float32), which this
       machine's CPU (AMX) runs about 3 times faster in both passes
-      (`agents/ppo/layers.py`); the update then takes about two thirds of the
-      time (README, "Speed"). TPUs round float32 matmuls so by default.
+      (`agents/ppo/layers.py`), in the learner and, so that PPO's ratio is
+      to the policy that acted, in the actors (README, "Speed"). TPUs round
+      float32 matmuls so by default; CPUs without AMX run bfloat16 slower.
     finger_shared: one policy MLP for all five fingers, each finger's actions
       from its own view of the hand in its own frame (`agents/ppo/fingers.py`):
       the z-axis tasks' symmetry under a turn of 72 degrees, built in, so that a
