@@ -1,12 +1,12 @@
-"""Haiku's MLP, with the option of bfloat16 matmuls that this CPU runs fast.
+"""Haiku's MLP, with the option of bfloat16 matmuls that CPUs with AMX run fast.
 
-The learner's time is the policy and value MLPs' matmuls. This machine's CPU
-has AMX, whose bfloat16 kernels XLA runs at about 3 times the float32 rate, but
-only on operands laid out row-major: the transposed operands of the backward
-pass run slower than float32. `bfloat16_matmul` gives the backward pass
-row-major copies. Weights, biases, activations and the optimiser stay float32;
-only the matmuls' operands are rounded, as TPUs do with float32 matmuls by
-default.
+The learner's time is mostly the policy and value MLPs' matmuls. This
+machine's CPU has AMX, whose bfloat16 kernels XLA runs at about 3 times the
+float32 rate, but only on operands laid out row-major: with the transposed
+operands of the backward pass they ran slower than float32. `bfloat16_matmul`
+gives the backward pass row-major copies. Weights, biases, activations and the
+optimiser stay float32; only the matmuls' operands are rounded, as TPUs do with
+float32 matmuls by default. A CPU without bfloat16 instructions gains nothing.
 """
 
 import haiku as hk

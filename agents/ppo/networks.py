@@ -5,7 +5,6 @@ from typing import Callable
 
 import distrax
 import haiku as hk
-import jax
 import jax.numpy as jnp
 import numpy as np
 
