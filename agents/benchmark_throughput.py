@@ -27,6 +27,7 @@ import ray
 
 from agents.ppo import collection
 from agents.ppo import config as config_module
+from agents.ppo import fingers
 from agents.ppo import learning
 from agents.ppo import networks as networks_module
 from dmgait import suite
@@ -34,7 +35,7 @@ from dmgait import suite
 _TASK = flags.DEFINE_string('task', 'gait_sphere_z', 'Task to collect on.')
 _ITERATIONS = flags.DEFINE_integer('iterations', 5, 'Timed iterations per setting.')
 _UNROLL_LENGTH = flags.DEFINE_integer('unroll_length', 2048, 'Steps per worker per iteration.')
-_FINGER_SHARED = flags.DEFINE_bool('finger_shared', True, 'Time the finger-shared policy, run_ppo.py\'s default on z-axis tasks; --nofinger_shared times one MLP for the hand.')
+_FINGER_SHARED = flags.DEFINE_bool('finger_shared', None, 'Time the finger-shared policy (z-axis tasks only), or with --nofinger_shared one MLP for the hand. Default: as run_ppo.py, on for z-axis tasks, off for the others.')
 _DEFAULTS = config_module.PPOConfig()
 # The update's cost grows with its passes and the networks' widths: what to time.
 _NUM_EPOCHS = flags.DEFINE_integer('num_epochs', _DEFAULTS.num_epochs, 'Passes over each batch, as in run_ppo.py.')
@@ -84,13 +85,19 @@ def main(argv):
   if _UNROLL_LENGTH.value % _NUM_MINIBATCHES.value:
     sys.exit(f'error: --unroll_length ({_UNROLL_LENGTH.value}) must divide into '
              f'--num_minibatches ({_NUM_MINIBATCHES.value}) minibatches')
+  try:
+    probe = suite.load('hand', _TASK.value, task_kwargs=dict(init='fixed'))
+    finger_shared = fingers.finger_shared_for(_FINGER_SHARED.value, probe.task.axis, _TASK.value)
+  except ValueError as e:
+    sys.exit(f'error: {e}')
+  probe.close()
   ray.init(num_cpus=os.cpu_count(), include_dashboard=False, log_to_driver=False,
            logging_level='ERROR')
   config = config_module.PPOConfig(
       unroll_length=_UNROLL_LENGTH.value, num_epochs=_NUM_EPOCHS.value,
       num_minibatches=_NUM_MINIBATCHES.value, policy_lag=_POLICY_LAG.value,
       hidden_sizes=tuple(int(h) for h in _HIDDEN_SIZES.value),
-      bfloat16_matmuls=_BFLOAT16_MATMULS.value, finger_shared=_FINGER_SHARED.value)
+      bfloat16_matmuls=_BFLOAT16_MATMULS.value, finger_shared=finger_shared)
   task_kwargs = dict(drop_penalty=50.0)
   one, two = (measure(n, config, task_kwargs) for n in (1, 2))
   print(f'{_TASK.value}, {os.cpu_count()} CPUs, {_ITERATIONS.value} iterations of '

@@ -161,6 +161,7 @@ def main(argv):
   if settings.get('explored_fraction'):
     probe.reset()  # The search runs once here, not in every worker; then cached.
   from agents.ppo import collection  # pylint: disable=g-import-not-at-top
+  from agents.ppo import fingers  # pylint: disable=g-import-not-at-top
   from agents.ppo import learning  # pylint: disable=g-import-not-at-top
   from agents.ppo import networks as networks_module  # pylint: disable=g-import-not-at-top
   from acme import specs  # pylint: disable=g-import-not-at-top
@@ -170,16 +171,17 @@ def main(argv):
   observation_size = policy_size + size(collection.privileged_keys(probe, config))
   action_size = spec.actions.shape[0]
   axis = probe.task.axis
-  z_axis = np.allclose(axis, (0.0, 0.0, 1.0))
   probe.close()
-  if not _RESUME.value and _FINGER_SHARED.value is None:  # The default: the symmetry where it holds.
-    config = dataclasses.replace(config, finger_shared=bool(z_axis))
+  try:  # A resumed run keeps its own choice.
+    finger_shared = fingers.finger_shared_for(
+        config.finger_shared if _RESUME.value else _FINGER_SHARED.value, axis, settings['task'])
+  except ValueError as e:
+    fail(e)
+  if finger_shared != config.finger_shared:
+    config = dataclasses.replace(config, finger_shared=finger_shared)
     settings['ppo'] = dataclasses.asdict(config)
   if config.finger_index and not config.finger_shared:
     fail('--finger_index needs the finger-shared policy (--finger_shared)')
-  if config.finger_shared and not z_axis:
-    fail(f'--finger_shared needs a z-axis task (the hand\'s symmetry); {settings["task"]} '
-         f'turns about {np.round(axis, 3).tolist()}')
   batch_size = settings['num_workers'] * config.unroll_length
   if config.novelty_cost < 0:
     fail(f'--novelty_cost must be >= 0 (0 turns the bonus off), got {config.novelty_cost}')

@@ -94,3 +94,18 @@ def test_only_fingers_that_know_their_index_move_differently_in_a_symmetric_gras
   actions = fast.mean(acting.flatten(observation, KEYS, True)).reshape(5, 3)
   differ = np.abs(actions - actions.mean(axis=0)).max()
   assert (differ > 1e-3) == finger_index, differ
+
+
+@pytest.mark.parametrize('domain_name,task_name', suite.ALL_TASKS)
+def test_the_policy_is_shared_by_default_exactly_where_the_symmetry_holds(domain_name,
+                                                                         task_name):
+  env = suite.load(domain_name, task_name, task_kwargs=dict(init='fixed'))
+  axis = env.task.axis
+  z_axis = task_name.endswith('_z')
+  assert fingers.finger_shared_for(None, axis, task_name) == z_axis
+  assert fingers.finger_shared_for(False, axis, task_name) is False
+  if z_axis:
+    assert fingers.finger_shared_for(True, axis, task_name) is True
+  else:
+    with pytest.raises(ValueError, match=f'needs a z-axis task.*{task_name}'):
+      fingers.finger_shared_for(True, axis, task_name)

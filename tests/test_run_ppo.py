@@ -197,15 +197,21 @@ def test_bad_input_gives_one_line_errors(tmp_path):
                   'already holds a run')
 
 
-@pytest.mark.parametrize('policy_lag,bfloat16', [(0, False), (1, False), (0, True)])
-def test_the_throughput_benchmark_reports_both_settings_and_their_ratio(policy_lag, bfloat16):
-  result = run('benchmark_throughput.py', '--iterations', '1', '--unroll_length', '128',
-               '--num_epochs', '2', '--num_minibatches', '2', '--hidden_sizes', '32,32',
-               '--policy_lag', str(policy_lag),
+@pytest.mark.parametrize('policy_lag,bfloat16,task', [(0, False, 'gait_sphere_z'),
+                                                     (1, False, 'gait_cylinder_x'),
+                                                     (0, True, 'gait_sphere_z')])
+def test_the_throughput_benchmark_reports_both_settings_and_their_ratio(policy_lag, bfloat16,
+                                                                       task):
+  result = run('benchmark_throughput.py', '--task', task, '--iterations', '1',
+               '--unroll_length', '128', '--num_epochs', '2', '--num_minibatches', '2',
+               '--hidden_sizes', '32,32', '--policy_lag', str(policy_lag),
                '--bfloat16_matmuls' if bfloat16 else '--nobfloat16_matmuls')
   assert result.returncode == 0, result.stderr[-3000:]
   out = result.stdout
-  setting = f'32-32 wide, 2 passes of 2 minibatches, policy lag {policy_lag}'
+  # The policy run_ppo.py would train on the task: finger-shared about z only.
+  policy = 'finger-shared policy' if task.endswith('_z') else 'one MLP'
+  setting = (f'{task}, {os.cpu_count()} CPUs, 1 iterations of 128 steps per worker, '
+             f'{policy}, 32-32 wide, 2 passes of 2 minibatches, policy lag {policy_lag}')
   assert setting + (', bfloat16 matmuls:' if bfloat16 else ':') in out
   rates = [float(m) for m in re.findall(r'(\d+) env steps/s, learner', out)]
   shares = [float(m) for m in re.findall(r'learner ([\d.]+)% of wall time', out)]
@@ -220,8 +226,12 @@ def test_the_throughput_benchmark_reports_both_settings_and_their_ratio(policy_l
   assert float(re.search(r'collecting: 2 workers / 1 worker = ([\d.]+)', out).group(1)) > 0
 
 
-def test_the_benchmark_refuses_minibatches_that_do_not_divide_the_batch():
+def test_the_benchmark_refuses_bad_input_with_one_line_errors():
   result = run('benchmark_throughput.py', '--unroll_length', '100', '--num_minibatches', '32')
   assert result.returncode != 0
   assert result.stderr.strip().splitlines()[-1] == (
       'error: --unroll_length (100) must divide into --num_minibatches (32) minibatches')
+  _one_line_error(run('benchmark_throughput.py', '--task', 'gait_cup_z'),
+                  "Unknown task 'gait_cup_z'")
+  _one_line_error(run('benchmark_throughput.py', '--task', 'gait_sphere_y', '--finger_shared'),
+                  '--finger_shared needs a z-axis task', 'gait_sphere_y')

@@ -31,6 +31,22 @@ def _to_finger_frames():
 _TO_FINGER = _to_finger_frames()
 
 
+def finger_shared_for(finger_shared, axis, task_name):
+  """Whether to share the policy across fingers: by default where the symmetry holds.
+
+  `finger_shared` None picks it for z-axis tasks and not for the others; True on
+  a task about another axis raises ValueError, since no turn of the hand maps
+  that task onto itself.
+  """
+  z_axis = bool(np.allclose(axis, (0.0, 0.0, 1.0)))
+  if finger_shared is None:
+    return z_axis
+  if finger_shared and not z_axis:
+    raise ValueError(f'--finger_shared needs a z-axis task (the hand\'s symmetry); {task_name} '
+                     f'turns about {np.round(axis, 3).tolist()}')
+  return bool(finger_shared)
+
+
 def finger_rows(observation, keys):
   """(fingers, features): each finger's observations, its vectors in its own frame."""
   rows = []
