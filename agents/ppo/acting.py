@@ -14,6 +14,9 @@ from agents.ppo import fingers
 from agents.ppo import networks
 from agents.ppo import noise
 
+# What an actor takes from its variable source (the learner) at every update.
+VARIABLE_NAMES = ('params', 'observation_statistics', 'return_statistics')
+
 
 def flatten(observation, keys, finger_shared=False):
   """The networks' input: the named observations, flattened and concatenated.
@@ -109,7 +112,7 @@ class PPOActor(core.Actor):
   def update(self, wait=False):
     del wait  # Variables are always fetched synchronously.
     params, self._statistics, self._return_statistics = self._source.get_variables(
-        ['params', 'observation_statistics', 'return_statistics'])
+        VARIABLE_NAMES)
     self._policy = networks.NumpyPolicy(params, self._config.finger_shared,
                                          self._config.finger_index,
                                          self._config.bfloat16_matmuls)

@@ -116,13 +116,9 @@ class Worker:
 RemoteWorker = ray.remote(num_cpus=1)(Worker)
 
 
-# What an actor takes from the learner (`acting.PPOActor.update`).
-VARIABLE_NAMES = ('params', 'observation_statistics', 'return_statistics')
-
-
 def actor_variables(source):
   """A VariableSource's variables for the actors, as one dict to send them."""
-  return dict(zip(VARIABLE_NAMES, source.get_variables(VARIABLE_NAMES)))
+  return dict(zip(acting.VARIABLE_NAMES, source.get_variables(acting.VARIABLE_NAMES)))
 
 
 def check_policy_lag(policy_lag):
