@@ -45,13 +45,8 @@ _HIDDEN_SIZES = flags.DEFINE_list('hidden_sizes', [str(h) for h in _DEFAULTS.hid
 _BFLOAT16_MATMULS = flags.DEFINE_bool('bfloat16_matmuls', _DEFAULTS.bfloat16_matmuls, 'The MLPs\' matmuls in bfloat16, as in run_ppo.py.')
 
 
-def measure(num_workers, config, task_kwargs):
+def measure(num_workers, config, task_kwargs, size, actions):
   """Env steps/s, shares of wall time learning and not collecting, steps/s collecting, s per update."""
-  probe = suite.load('hand', _TASK.value, task_kwargs=dict(task_kwargs, init='fixed'))
-  keys = collection.observation_keys(probe)
-  size = sum(int(np.prod(probe.observation_spec()[k].shape)) for k in keys)
-  actions = probe.action_spec().shape[0]
-  probe.close()
   workers = [collection.RemoteWorker.remote(_TASK.value, task_kwargs, config, 0, i)
              for i in range(num_workers)]
   nets = networks_module.make_networks(actions, config.hidden_sizes, config.initial_log_std,
@@ -85,11 +80,15 @@ def main(argv):
   if _UNROLL_LENGTH.value % _NUM_MINIBATCHES.value:
     sys.exit(f'error: --unroll_length ({_UNROLL_LENGTH.value}) must divide into '
              f'--num_minibatches ({_NUM_MINIBATCHES.value}) minibatches')
+  task_kwargs = dict(drop_penalty=50.0)
   try:
-    probe = suite.load('hand', _TASK.value, task_kwargs=dict(init='fixed'))
+    probe = suite.load('hand', _TASK.value, task_kwargs=dict(task_kwargs, init='fixed'))
     finger_shared = fingers.finger_shared_for(_FINGER_SHARED.value, probe.task.axis, _TASK.value)
   except ValueError as e:
     sys.exit(f'error: {e}')
+  keys = collection.observation_keys(probe)
+  size = sum(int(np.prod(probe.observation_spec()[k].shape)) for k in keys)
+  actions = probe.action_spec().shape[0]
   probe.close()
   ray.init(num_cpus=os.cpu_count(), include_dashboard=False, log_to_driver=False,
            logging_level='ERROR')
@@ -98,8 +97,7 @@ def main(argv):
       num_minibatches=_NUM_MINIBATCHES.value, policy_lag=_POLICY_LAG.value,
       hidden_sizes=tuple(int(h) for h in _HIDDEN_SIZES.value),
       bfloat16_matmuls=_BFLOAT16_MATMULS.value, finger_shared=finger_shared)
-  task_kwargs = dict(drop_penalty=50.0)
-  one, two = (measure(n, config, task_kwargs) for n in (1, 2))
+  one, two = (measure(n, config, task_kwargs, size, actions) for n in (1, 2))
   print(f'{_TASK.value}, {os.cpu_count()} CPUs, {_ITERATIONS.value} iterations of '
         f'{config.unroll_length} steps per worker, '
         f'{"finger-shared policy" if config.finger_shared else "one MLP"}, '
