@@ -18,8 +18,8 @@ class PPOConfig:
       steps (README, "The shipped run"). The price is the learner's time, more
       than a third of each iteration on 2 cores. Of the cheaper updates tried,
       those with fewer passes (2 of 64; 5 of 16 on 64-64 networks) did not find
-      the gait; 64-64 networks with the ten passes of 8 did, late, with the one
-      seed that ran the budget (README, "What a cheaper update costs" and
+      the gait; 64-64 networks with the ten passes of 8 did, late, with 1
+      seed of 2 (README, "What a cheaper update costs" and
       "Ten passes of a network a quarter as wide").
     policy_lag: updates by which the workers' policy trails the learner's. 0:
       the workers collect with the latest parameters, then idle while the
