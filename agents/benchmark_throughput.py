@@ -22,7 +22,6 @@ sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent.parent))
 
 from absl import app  # pylint: disable=g-import-not-at-top
 from absl import flags
-import numpy as np
 import ray
 
 from agents.ppo import collection
@@ -86,8 +85,7 @@ def main(argv):
     finger_shared = fingers.finger_shared_for(_FINGER_SHARED.value, probe.task.axis, _TASK.value)
   except ValueError as e:
     sys.exit(f'error: {e}')
-  keys = collection.observation_keys(probe)
-  size = sum(int(np.prod(probe.observation_spec()[k].shape)) for k in keys)
+  size = collection.flat_size(probe, collection.observation_keys(probe))
   actions = probe.action_spec().shape[0]
   probe.close()
   ray.init(num_cpus=os.cpu_count(), include_dashboard=False, log_to_driver=False,

@@ -166,9 +166,9 @@ def main(argv):
   from agents.ppo import networks as networks_module  # pylint: disable=g-import-not-at-top
   from acme import specs  # pylint: disable=g-import-not-at-top
   spec = specs.make_environment_spec(probe)
-  size = lambda keys: sum(int(np.prod(spec.observations[k].shape)) for k in keys)
-  policy_size = size(collection.observation_keys(probe))
-  observation_size = policy_size + size(collection.privileged_keys(probe, config))
+  policy_size = collection.flat_size(probe, collection.observation_keys(probe))
+  observation_size = policy_size + collection.flat_size(
+      probe, collection.privileged_keys(probe, config))
   action_size = spec.actions.shape[0]
   axis = probe.task.axis
   probe.close()

@@ -66,6 +66,12 @@ def observation_keys(environment):
   return tuple(sorted(k for k in environment.observation_spec() if k.startswith('hand/')))
 
 
+def flat_size(environment, keys):
+  """How many numbers the observations under `keys` hold, flattened and joined."""
+  spec = environment.observation_spec()
+  return sum(int(np.prod(spec[k].shape)) for k in keys)
+
+
 def privileged_keys(environment, config):
   """The value's extra inputs: with `privileged_value`, all else the task observes."""
   if not config.privileged_value:
