@@ -104,7 +104,7 @@ def main(argv):
         f'{", bfloat16 matmuls" if config.bfloat16_matmuls else ""}:')
   for name, m in (('1 worker ', one), ('2 workers', two)):
     print(f'  {name}: {m["rate"]:7.0f} env steps/s, learner {m["learner"]:.1%} of wall time '
-          f'({m["update"]:.2f} s per iteration), workers idle {m["idle"]:.1%}')
+          f'({m["update"]:.3g} s per iteration), workers idle {m["idle"]:.1%}')
   print(f'  2 workers / 1 worker = {two["rate"] / one["rate"]:.2f}')
   # The workers' own collecting time: how the actors scale, the learner aside.
   print(f'  collecting: 2 workers / 1 worker = {two["collecting"] / one["collecting"]:.2f}')

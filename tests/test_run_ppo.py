@@ -217,7 +217,7 @@ def test_the_throughput_benchmark_reports_both_settings_and_their_ratio(policy_l
   shares = [float(m) for m in re.findall(r'learner ([\d.]+)% of wall time', out)]
   assert len(rates) == 2 and all(r > 0 for r in rates)
   assert len(shares) == 2 and all(0 < s < 100 for s in shares)
-  updates = [float(m) for m in re.findall(r'\(([\d.]+) s per iteration\)', out)]
+  updates = [float(m) for m in re.findall(r'\(([\d.e-]+) s per iteration\)', out)]
   assert len(updates) == 2 and all(u > 0 for u in updates)
   idle = [float(m) for m in re.findall(r'workers idle ([\d.]+)%', out)]
   assert len(idle) == 2 and all(0 <= s < 100 for s in idle)
