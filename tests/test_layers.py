@@ -16,15 +16,26 @@ def _apply(module, x, seed=0):
 
 
 def test_float32_mlp_is_haikus_mlp():
-  # Same names, initial values and outputs: checkpoints of runs made with
-  # hk.nets.MLP load and act the same.
+  # Same names, initial values and outputs (to float32 rounding, from the ELU's
+  # exp): checkpoints of runs made with hk.nets.MLP load and act the same.
   x = np.random.RandomState(0).normal(size=(4, 7)).astype(np.float32)
   ours, out = _apply(lambda: layers.MLP((16, 16, 3), name='torso'), x)
   theirs, expected = _apply(
       lambda: hk.nets.MLP([16, 16, 3], activation=jax.nn.elu, name='torso'), x)
   assert jax.tree.structure(ours) == jax.tree.structure(theirs)
   jax.tree.map(np.testing.assert_array_equal, ours, theirs)
-  np.testing.assert_array_equal(out, expected)
+  np.testing.assert_allclose(out, expected, rtol=1e-5, atol=1e-6)
+
+
+def test_elu_and_its_derivative_are_jaxs():
+  # Both sides of zero, tiny and large inputs, and zero, where the derivative is 1 from the left.
+  x = jnp.asarray(np.concatenate([np.linspace(-20, 20, 4001), [-1e-7, 0.0, 1e-7]]), jnp.float32)
+  np.testing.assert_allclose(layers.elu(x), jax.nn.elu(x), rtol=1e-6, atol=1e-7)
+  ours = jax.vmap(jax.grad(layers.elu))(x)
+  np.testing.assert_allclose(ours, jax.vmap(jax.grad(jax.nn.elu))(x), rtol=1e-6, atol=1e-7)
+  # Second order too (a learner may differentiate through a gradient).
+  np.testing.assert_allclose(jax.vmap(jax.grad(jax.grad(layers.elu)))(x),
+                             jax.vmap(jax.grad(jax.grad(jax.nn.elu)))(x), rtol=1e-5, atol=1e-6)
 
 
 @pytest.mark.parametrize('x_shape', [(64, 95), (16, 5, 95)])

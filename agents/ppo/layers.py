@@ -48,6 +48,25 @@ def _backward(saved, g):
 bfloat16_matmul.defvjp(_forward, _backward)
 
 
+@jax.custom_jvp
+def elu(x):
+  """jax.nn.elu, through exp rather than expm1, its derivative from its output.
+
+  XLA's CPU loops compute expm1 several times slower than exp, and autodiff
+  of jax.nn.elu evaluates it again for the derivative; the two agree to float32
+  rounding (`tests/test_layers.py`). This cut the 64-64 update's time by a
+  quarter with the 2-D products of `networks.py` (README, "Speed").
+  """
+  return jnp.where(x > 0, x, jnp.exp(jnp.minimum(x, 0.0)) - 1.0)
+
+
+@elu.defjvp
+def _elu_jvp(primals, tangents):
+  (x,), (t,) = primals, tangents
+  y = elu(x)
+  return y, t * jnp.where(x > 0, 1.0, y + 1.0)
+
+
 class Linear(hk.Linear):
   """hk.Linear (same parameters and initialisation), optionally with `bfloat16_matmul`."""
 
@@ -66,7 +85,7 @@ class Linear(hk.Linear):
 
 
 class MLP(hk.Module):
-  """hk.nets.MLP with ELUs (same parameter names), its layers `Linear`."""
+  """hk.nets.MLP with ELUs (same parameter names), its layers `Linear`, its ELU `elu`."""
 
   def __init__(self, output_sizes, activate_final=False, bfloat16=False, name=None):
     super().__init__(name=name)
@@ -79,5 +98,5 @@ class MLP(hk.Module):
     for index, layer in enumerate(self._layers):
       out = layer(out)
       if self._activate_final or index < len(self._layers) - 1:
-        out = jax.nn.elu(out)
+        out = elu(out)
     return out

@@ -35,14 +35,17 @@ def make_networks(action_size, hidden_sizes, initial_log_std, policy_input_size=
     policy_input = observation[..., :policy_input_size]
     if finger_shared:
       rows = policy_input.reshape(policy_input.shape[:-1] + (shared, -1))
-      policy_input = fingers.views(rows, jnp, finger_index)
+      views = fingers.views(rows, jnp, finger_index)
+      # A row per sample and finger: the layers' products and their gradients
+      # are then 2-D, which XLA runs without transposed copies of the batch.
+      policy_input = views.reshape(-1, views.shape[-1])
     torso = layers.MLP(hidden_sizes, activate_final=True, bfloat16=bfloat16,
                        name='policy_torso')(policy_input)
     # A near-zero initial mean: the untrained policy holds the grasp and
     # explores around it, instead of drifting every joint one way.
     mean = hk.Linear(action_size // shared, w_init=hk.initializers.VarianceScaling(1e-4),
                      name='policy_head')(torso)
-    mean = mean.reshape(mean.shape[:-2] + (action_size,)) if finger_shared else mean
+    mean = mean.reshape(observation.shape[:-1] + (action_size,))
     log_std = jnp.tile(hk.get_parameter(
         'log_std', (action_size // shared,),
         init=hk.initializers.Constant(initial_log_std)), shared)
