@@ -15,8 +15,8 @@ class PPOConfig:
       10 passes of 32 minibatches take 320 Adam steps per 4,096-step batch, as
       cleanrl's and Stable-Baselines3's MuJoCo settings do per 2,048; with 4 of
       4 (16 steps) PPO moved too little per sample to find the regrasp in 5 M
-      steps (README, "The shipped run"). The price is the learner's time, more
-      than a third of each iteration on 2 cores. Of the cheaper updates tried,
+      steps (README, "The shipped run"). The price is the learner's time, about
+      a third of each iteration on 2 cores. Of the cheaper updates tried,
       those with fewer passes (2 of 64; 5 of 16 on 64-64 networks) did not find
       the gait; 64-64 networks with the ten passes of 8 did, late, with 1
       seed of 2, and with eight passes of 8 with neither of 2 (README, "What

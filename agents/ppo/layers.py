@@ -1,12 +1,13 @@
-"""Haiku's MLP, with the option of bfloat16 matmuls that CPUs with AMX run fast.
+"""Haiku's MLP with a cheaper ELU, and the option of bfloat16 matmuls for AMX.
 
-The learner's time is mostly the policy and value MLPs' matmuls. This
-machine's CPU has AMX, whose bfloat16 kernels XLA runs at about 3 times the
-float32 rate, but only on operands laid out row-major: with the transposed
-operands of the backward pass they ran slower than float32. `bfloat16_matmul`
-gives the backward pass row-major copies. Weights, biases, activations and the
-optimiser stay float32; only the matmuls' operands are rounded, as TPUs do with
-float32 matmuls by default. A CPU without bfloat16 instructions gains nothing.
+The learner's time is mostly the policy and value MLPs' matmuls and ELUs.
+`elu` is jax.nn.elu made cheaper for XLA's CPU loops. On CPUs with AMX, XLA
+runs bfloat16 matmuls at about 3 times the float32 rate, but only on operands
+laid out row-major: with the transposed operands of the backward pass they ran
+slower than float32. `bfloat16_matmul` gives the backward pass row-major
+copies. Weights, biases, activations and the optimiser stay float32; only the
+matmuls' operands are rounded, as TPUs do with float32 matmuls by default. A
+CPU without bfloat16 instructions gains nothing.
 """
 
 import haiku as hk
@@ -54,8 +55,8 @@ def elu(x):
 
   XLA's CPU loops compute expm1 several times slower than exp, and autodiff
   of jax.nn.elu evaluates it again for the derivative; the two agree to float32
-  rounding (`tests/test_layers.py`). This cut the 64-64 update's time by a
-  quarter with the 2-D products of `networks.py` (README, "Speed").
+  rounding (`tests/test_layers.py`). With the 2-D products of `networks.py`
+  this took about a third off the 64-64 update's time (README, "Speed").
   """
   return jnp.where(x > 0, x, jnp.exp(jnp.minimum(x, 0.0)) - 1.0)
 
