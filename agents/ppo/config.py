@@ -18,10 +18,10 @@ class PPOConfig:
       steps (README, "The shipped run"). The price is the learner's time, about
       a third of each iteration on 2 cores. Of the cheaper updates tried,
       those with fewer passes (2 of 64; 5 of 16 on 64-64 networks) did not find
-      the gait; 64-64 networks with the ten passes of 8 did, late, with 1
-      seed of 2, and with eight passes of 8 with neither of 2 (README, "What
-      a cheaper update costs", "Ten passes of a network a quarter as wide"
-      and "Eight passes of the same networks").
+      the gait; 64-64 networks with the ten passes of 8 did with 2 seeds of
+      3, and with eight passes of 8 with neither of 2 (README, "What a
+      cheaper update costs", "Ten passes of a network a quarter as wide",
+      "Eight passes of the same networks" and "Seed 1 of the ten passes").
     policy_lag: updates by which the workers' policy trails the learner's. 0:
       the workers collect with the latest parameters, then idle while the
       learner updates. 1: they collect the next batch during the update, with
