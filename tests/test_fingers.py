@@ -76,6 +76,9 @@ def test_a_turned_hand_gets_the_turned_action_only_from_the_symmetric_policy(
   means = [np.asarray(nets.apply(params, x)[0].loc) for x in (flat, turned)]
   for x, mean in zip((flat, turned), means):  # numpy and haiku agree.
     np.testing.assert_allclose(fast.mean(x), mean, rtol=1e-4, atol=1e-5)
+  # A batch, as the learner applies it, gives each sample its own fingers' actions.
+  batched = np.asarray(nets.apply(params, np.stack([flat, turned]))[0].loc)
+  np.testing.assert_allclose(batched, np.stack(means), rtol=1e-5, atol=1e-6)
   finger_moved = np.roll(means[0].reshape(5, 3), 1, axis=0).ravel()
   symmetric = finger_shared and not finger_index
   assert np.allclose(means[1], finger_moved, atol=1e-5) == symmetric

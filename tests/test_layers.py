@@ -28,7 +28,7 @@ def test_float32_mlp_is_haikus_mlp():
 
 
 def test_elu_and_its_derivative_are_jaxs():
-  # Both sides of zero, tiny and large inputs, and zero, where the derivative is 1 from the left.
+  # Both sides of zero, tiny and large inputs, and zero itself (both take the derivative 1 there).
   x = jnp.asarray(np.concatenate([np.linspace(-20, 20, 4001), [-1e-7, 0.0, 1e-7]]), jnp.float32)
   np.testing.assert_allclose(layers.elu(x), jax.nn.elu(x), rtol=1e-6, atol=1e-7)
   ours = jax.vmap(jax.grad(layers.elu))(x)
