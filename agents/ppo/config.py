@@ -12,16 +12,16 @@ class PPOConfig:
       fresh reset (an episode cut short by the budget is bootstrapped).
     num_epochs: passes over an iteration's batch.
     num_minibatches: minibatches per pass; the batch is workers * unroll_length.
-      10 passes of 32 minibatches take 320 Adam steps per 4,096-step batch, as
-      cleanrl's and Stable-Baselines3's MuJoCo settings do per 2,048; with 4 of
-      4 (16 steps) PPO moved too little per sample to find the regrasp in 5 M
-      steps (README, "The shipped run"). The price is the learner's time, about
-      a third of each iteration on 2 cores. Of the cheaper updates tried,
-      those with fewer passes (2 of 64; 5 of 16 on 64-64 networks) did not find
-      the gait; 64-64 networks with the ten passes of 8 did with 2 seeds of
-      3, and with eight passes of 8 with neither of 2 (README, "What a
-      cheaper update costs", "Ten passes of a network a quarter as wide",
-      "Eight passes of the same networks" and "Seed 1 of the ten passes").
+      10 passes of 8 minibatches take 80 Adam steps of 512 samples per
+      4,096-step batch; with 4 of 4 (16 steps) PPO moved too little per sample
+      to find the regrasp in 5 M steps (README, "The shipped run"). With the
+      64-64 networks these ten passes of 8 found the gait with 2 seeds of 3,
+      as often as the 256-256 networks with ten passes of 32 (2 of 4), whose
+      update took about a third of each iteration on 2 cores. Of the cheaper
+      updates tried, those with fewer passes (2 of 64; 5 of 16; eight of 8)
+      did not find the gait (README, "What a cheaper update costs", "Ten
+      passes of a network a quarter as wide", "Eight passes of the same
+      networks" and "Seed 1 of the ten passes").
     policy_lag: updates by which the workers' policy trails the learner's. 0:
       the workers collect with the latest parameters, then idle while the
       learner updates. 1: they collect the next batch during the update, with
@@ -39,7 +39,8 @@ class PPOConfig:
     normalize_advantages: standardise advantages per minibatch.
     normalize_values: learn the value of returns standardised by running
       statistics (the value head's output is de-normalised for GAE).
-    hidden_sizes: widths of the policy's and the value's MLP layers.
+    hidden_sizes: widths of the policy's and the value's MLP layers; 64-64
+      learned the gait as often as 256-256 at about a sixth of the update's time.
     bfloat16_matmuls: the MLPs' matmuls take bfloat16 operands (float32
       results; weights, Adam and everything else stay float32), which this
       machine's CPU (AMX) runs about 3 times faster in both passes
@@ -79,7 +80,7 @@ class PPOConfig:
   """
   unroll_length: int = 2048
   num_epochs: int = 10
-  num_minibatches: int = 32
+  num_minibatches: int = 8
   policy_lag: int = 0
   learning_rate: float = 3e-4
   max_grad_norm: float = 0.5
@@ -90,7 +91,7 @@ class PPOConfig:
   value_cost: float = 0.5
   normalize_advantages: bool = True
   normalize_values: bool = False
-  hidden_sizes: tuple = (256, 256)
+  hidden_sizes: tuple = (64, 64)
   bfloat16_matmuls: bool = False
   finger_shared: bool = False
   finger_index: bool = False
