@@ -1,17 +1,21 @@
 """Measures PPO throughput: 2 Ray workers against 1, and the learner's share of time.
 
-    python agents/benchmark_throughput.py --iterations 5
+    python agents/benchmark_throughput.py --iterations 5 --rounds 3
 
 Each setting runs the real training loop (Ray workers, Acme loops, the learner)
 for a few iterations after one warm-up iteration (JIT compilation, grasp banks)
 and reports environment steps per second of wall time. The learner's share is
 the time the loop spends outside waiting for the workers, the learner's update
 above all, over the whole iteration; with --policy_lag 1 the workers collect
-during the update, and the share is what of it they did not hide.
+during the update, and the share is what of it they did not hide. A shared
+machine's speed drifts between measurements a minute apart, so each of the
+--rounds measures 1 worker and then 2, and the report gives medians over the
+rounds (for the ratios, the median of each round's ratio).
 """
 
 import os
 import pathlib
+import statistics
 import sys
 import time
 
@@ -33,6 +37,7 @@ from dmgait import suite
 
 _TASK = flags.DEFINE_string('task', 'gait_sphere_z', 'Task to collect on.')
 _ITERATIONS = flags.DEFINE_integer('iterations', 5, 'Timed iterations per setting.')
+_ROUNDS = flags.DEFINE_integer('rounds', 3, 'Times to measure 1 worker and then 2; the report gives the medians.', lower_bound=1)
 _UNROLL_LENGTH = flags.DEFINE_integer('unroll_length', 2048, 'Steps per worker per iteration.')
 _FINGER_SHARED = flags.DEFINE_bool('finger_shared', None, 'Time the finger-shared policy (z-axis tasks only), or with --nofinger_shared one MLP for the hand. Default: as run_ppo.py, on for z-axis tasks, off for the others.')
 _DEFAULTS = config_module.PPOConfig()
@@ -95,8 +100,12 @@ def main(argv):
       num_minibatches=_NUM_MINIBATCHES.value, policy_lag=_POLICY_LAG.value,
       hidden_sizes=tuple(int(h) for h in _HIDDEN_SIZES.value),
       bfloat16_matmuls=_BFLOAT16_MATMULS.value, finger_shared=finger_shared)
-  one, two = (measure(n, config, task_kwargs, size, actions) for n in (1, 2))
-  print(f'{_TASK.value}, {os.cpu_count()} CPUs, {_ITERATIONS.value} iterations of '
+  rounds = [[measure(n, config, task_kwargs, size, actions) for n in (1, 2)]
+            for _ in range(_ROUNDS.value)]
+  one, two = ({key: statistics.median(r[n][key] for r in rounds) for key in rounds[0][n]}
+              for n in (0, 1))
+  print(f'{_TASK.value}, {os.cpu_count()} CPUs, {_ROUNDS.value} rounds of '
+        f'{_ITERATIONS.value} iterations of '
         f'{config.unroll_length} steps per worker, '
         f'{"finger-shared policy" if config.finger_shared else "one MLP"}, '
         f'{"-".join(map(str, config.hidden_sizes))} wide, {config.num_epochs} passes of '
@@ -105,9 +114,11 @@ def main(argv):
   for name, m in (('1 worker ', one), ('2 workers', two)):
     print(f'  {name}: {m["rate"]:7.0f} env steps/s, learner {m["learner"]:.1%} of wall time '
           f'({m["update"]:.3g} s per iteration), workers idle {m["idle"]:.1%}')
-  print(f'  2 workers / 1 worker = {two["rate"] / one["rate"]:.2f}')
   # The workers' own collecting time: how the actors scale, the learner aside.
-  print(f'  collecting: 2 workers / 1 worker = {two["collecting"] / one["collecting"]:.2f}')
+  for label, key in (('', 'rate'), ('collecting: ', 'collecting')):
+    ratios = [two_r[key] / one_r[key] for one_r, two_r in rounds]
+    print(f'  {label}2 workers / 1 worker = {statistics.median(ratios):.2f} '
+          f'(rounds: {", ".join(f"{x:.2f}" for x in ratios)})')
   ray.shutdown()
 
 

@@ -197,12 +197,13 @@ def test_bad_input_gives_one_line_errors(tmp_path):
                   'already holds a run')
 
 
-@pytest.mark.parametrize('policy_lag,bfloat16,task', [(0, False, 'gait_sphere_z'),
-                                                     (1, False, 'gait_cylinder_x'),
-                                                     (0, True, 'gait_sphere_z')])
+@pytest.mark.parametrize('policy_lag,bfloat16,task,rounds', [(0, False, 'gait_sphere_z', 2),
+                                                            (1, False, 'gait_cylinder_x', 1),
+                                                            (0, True, 'gait_sphere_z', 1)])
 def test_the_throughput_benchmark_reports_both_settings_and_their_ratio(policy_lag, bfloat16,
-                                                                       task):
+                                                                       task, rounds):
   result = run('benchmark_throughput.py', '--task', task, '--iterations', '1',
+               '--rounds', str(rounds),
                '--unroll_length', '128', '--num_epochs', '2', '--num_minibatches', '2',
                '--hidden_sizes', '32,32', '--policy_lag', str(policy_lag),
                '--bfloat16_matmuls' if bfloat16 else '--nobfloat16_matmuls')
@@ -210,7 +211,8 @@ def test_the_throughput_benchmark_reports_both_settings_and_their_ratio(policy_l
   out = result.stdout
   # The policy run_ppo.py would train on the task: finger-shared about z only.
   policy = 'finger-shared policy' if task.endswith('_z') else 'one MLP'
-  setting = (f'{task}, {os.cpu_count()} CPUs, 1 iterations of 128 steps per worker, '
+  setting = (f'{task}, {os.cpu_count()} CPUs, {rounds} rounds of 1 iterations of 128 steps '
+             f'per worker, '
              f'{policy}, 32-32 wide, 2 passes of 2 minibatches, policy lag {policy_lag}')
   assert setting + (', bfloat16 matmuls:' if bfloat16 else ':') in out
   rates = [float(m) for m in re.findall(r'(\d+) env steps/s, learner', out)]
@@ -221,9 +223,14 @@ def test_the_throughput_benchmark_reports_both_settings_and_their_ratio(policy_l
   assert len(updates) == 2 and all(u > 0 for u in updates)
   idle = [float(m) for m in re.findall(r'workers idle ([\d.]+)%', out)]
   assert len(idle) == 2 and all(0 <= s < 100 for s in idle)
-  ratio = float(re.search(r'2 workers / 1 worker = ([\d.]+)', out).group(1))
-  assert ratio == pytest.approx(rates[1] / rates[0], abs=0.01)
-  assert float(re.search(r'collecting: 2 workers / 1 worker = ([\d.]+)', out).group(1)) > 0
+  for label in ('', 'collecting: '):
+    match = re.search(f'  {label}' + r'2 workers / 1 worker = ([\d.]+) \(rounds: ([\d., ]+)\)', out)
+    ratio, per_round = float(match.group(1)), [float(x) for x in match.group(2).split(', ')]
+    # The median of each round's ratio, one per round.
+    assert len(per_round) == rounds and all(x > 0 for x in per_round)
+    assert ratio == pytest.approx(np.median(per_round), abs=0.01)
+    if not label and rounds == 1:
+      assert ratio == pytest.approx(rates[1] / rates[0], abs=0.01)
 
 
 def test_the_benchmark_refuses_bad_input_with_one_line_errors():
