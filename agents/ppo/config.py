@@ -14,10 +14,11 @@ class PPOConfig:
     num_minibatches: minibatches per pass; the batch is workers * unroll_length.
       10 passes of 8 minibatches take 80 Adam steps of 512 samples per
       4,096-step batch; with 4 of 4 (16 steps) PPO moved too little per sample
-      to find the regrasp in 5 M steps (README, "The shipped run"). With the
-      64-64 networks these ten passes of 8 found the gait with 2 seeds of 3,
-      as often as the 256-256 networks with ten passes of 32 (2 of 4), whose
-      update took about a third of each iteration on 2 cores. Of the cheaper
+      to find the regrasp in 5 M steps (README, "The 256-256 run, shipped
+      before it"). With the 64-64 networks these ten passes of 8 found the
+      gait with 2 seeds of 3, as often as the 256-256 networks with ten passes
+      of 32 (2 of 4), whose update took about a third of each iteration on 2
+      cores. Of the cheaper
       updates tried, those with fewer passes (2 of 64; 5 of 16; eight of 8)
       did not find the gait (README, "What a cheaper update costs", "Ten
       passes of a network a quarter as wide", "Eight passes of the same
