@@ -25,6 +25,7 @@ from absl import flags
 import numpy as np
 
 from agents.ppo import checkpoints
+from agents.ppo import evaluation
 from agents.ppo import loading
 
 _RUN = flags.DEFINE_string('run', None, 'Run directory written by run_ppo.py.')
@@ -70,7 +71,6 @@ def main(argv):
     fail(e)
   from dmgait import metrics  # pylint: disable=g-import-not-at-top
   from dmgait import suite  # pylint: disable=g-import-not-at-top
-  from dmgait import task as task_module  # pylint: disable=g-import-not-at-top
   from agents.ppo import collection  # pylint: disable=g-import-not-at-top
   task = _TASK.value or settings['task']
   if _SGS_SECTOR.value is not None:
@@ -86,47 +86,15 @@ def main(argv):
   keys = collection.observation_keys(env)
   actor = loading.greedy_actor(config, saved, keys, env.action_spec().shape[0])
 
-  episodes, frames = [], []
-  for episode in range(_EPISODES.value):
-    timestep = env.reset()
-    total = 0.0
-    while not timestep.last():
-      if _VIDEO.value and episode == 0 and len(frames) * env.control_timestep() < _VIDEO_SECONDS.value:
-        frames.append(env.physics.render(240, 320, camera_id='close'))
-      timestep = env.step(actor.select_action(timestep.observation))
-      total += timestep.reward
-    episodes.append(dict(env.summary(), episode_return=total))
+  episodes, frames = evaluation.rollouts(
+      env, actor, _EPISODES.value, _VIDEO_SECONDS.value if _VIDEO.value else 0.0)
   if _VIDEO.value:
     import imageio  # pylint: disable=g-import-not-at-top
     imageio.mimwrite(_VIDEO.value, frames, fps=round(1 / env.control_timestep()))
   env.close()
-
-  rotations = np.array([e['rotation_rad'] for e in episodes])
-  fingertip_rotations = np.array([e['rotation_fingertips_rad'] for e in episodes])
-  # A dropped object turns no further: its last reading stands for later marks.
-  marks = round(task_module.TIME_LIMIT / metrics.MARK_SECONDS)
-  by_time = np.median([(e['rotation_marks'] + [e['rotation_rad']] * marks)[:marks]
-                       for e in episodes], axis=0)
-  drops = [e['time_to_drop_s'] for e in episodes if e['dropped']]
-  contacts = np.sum([e['contacts'] for e in episodes], axis=0)
-  held = [e['angvel_held'] for e in episodes]
-  regrasps = [e['regrasps'] for e in episodes]
-  result = dict(
-      task=task, run=str(_RUN.value), checkpoint_iteration=int(saved['iteration']),
-      env_steps_trained=int(saved['env_steps']), episodes=len(episodes),
-      return_mean=float(np.mean([e['episode_return'] for e in episodes])),
-      rotation_rad_median=float(np.median(rotations)),
-      rotation_rad_mean=float(np.mean(rotations)),
-      rotation_fingertips_rad_median=float(np.median(fingertip_rotations)),
-      rotation_fingertips_rad_mean=float(np.mean(fingertip_rotations)),
-      rotation_rad_median_by_time={
-          f'{(i + 1) * metrics.MARK_SECONDS:g}': float(v) for i, v in enumerate(by_time)},
-      angvel_mean=float(np.mean(held)),
-      drop_rate=len(drops) / len(episodes),
-      time_to_drop_s_mean=float(np.mean(drops)) if drops else None,
-      contacts_histogram=(contacts / max(contacts.sum(), 1)).round(4).tolist(),
-      regrasps_median=float(np.median(regrasps)), regrasps_mean=float(np.mean(regrasps)),
-      noise=task_kwargs['noise'], perturbation_force=_PERTURBATION_FORCE.value)
+  result = dict(task=task, run=str(_RUN.value), checkpoint_iteration=int(saved['iteration']),
+                env_steps_trained=int(saved['env_steps']), **evaluation.report(episodes),
+                noise=task_kwargs['noise'], perturbation_force=_PERTURBATION_FORCE.value)
   if _JSON.value:
     print(json.dumps(result))
     return

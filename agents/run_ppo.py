@@ -7,6 +7,7 @@ learning_curve.png and checkpoints/ (atomic, the last few kept). --resume
 continues a run exactly where its last checkpoint left it.
 """
 
+import concurrent.futures
 import dataclasses
 import json
 import math
@@ -29,6 +30,7 @@ from agents.ppo import checkpoints
 from agents.ppo import config as config_module
 from agents.ppo import run_logs
 from dmgait import atomic
+from dmgait import grasp_bank
 from dmgait import task as task_module
 
 _DEFAULTS = config_module.PPOConfig()
@@ -141,7 +143,8 @@ def main(argv):
                                learning_rate=_CLONE_LEARNING_RATE.value,
                                action_noise=_CLONE_ACTION_NOISE.value,
                                sgs_fraction=_CLONE_SGS_FRACTION.value),
-                    observations=list(_OBSERVATIONS.value), num_steps=_NUM_STEPS.value,
+                    observations=list(_OBSERVATIONS.value),
+                    physics=dataclasses.asdict(task_module.PHYSICS), num_steps=_NUM_STEPS.value,
                     num_workers=_NUM_WORKERS.value, ppo=dataclasses.asdict(config))
     saved = None
 
@@ -158,12 +161,11 @@ def main(argv):
     probe = suite.load('hand', settings['task'], task_kwargs=task_kwargs)
   except ValueError as e:
     fail(e)
-  if settings.get('explored_fraction'):
-    probe.reset()  # The search runs once here, not in every worker; then cached.
+  # A missing bank (or search) is built once here, with a progress bar, not
+  # in every worker; the workers then load it from the cache.
+  probe.reset()
   from agents.ppo import collection  # pylint: disable=g-import-not-at-top
   from agents.ppo import fingers  # pylint: disable=g-import-not-at-top
-  from agents.ppo import learning  # pylint: disable=g-import-not-at-top
-  from agents.ppo import networks as networks_module  # pylint: disable=g-import-not-at-top
   from acme import specs  # pylint: disable=g-import-not-at-top
   spec = specs.make_environment_spec(probe)
   policy_size = collection.flat_size(probe, collection.observation_keys(probe))
@@ -199,33 +201,41 @@ def main(argv):
   run_dir.mkdir(parents=True, exist_ok=True)
   atomic.write_bytes(run_dir / 'config.json', json.dumps(settings, indent=2).encode())
 
-  # 3. Workers on Ray: an existing cluster, or a local one.
-  import ray  # pylint: disable=g-import-not-at-top
-  ray.init(address=_RAY_ADDRESS.value, num_cpus=None if _RAY_ADDRESS.value
-           else settings['num_workers'], include_dashboard=False,
-           log_to_driver=False, logging_level='ERROR')
-  workers = [collection.RemoteWorker.remote(settings['task'], task_kwargs, config,
-                                            settings['seed'], i)
-             for i in range(settings['num_workers'])]
+  # 3. The learner's networks, built and compiled in a thread while Ray and the
+  # workers start (seconds each); compilations are cached on disk for later runs.
+  def build_learner(batches):
+    from agents.ppo import learning  # pylint: disable=g-import-not-at-top
+    from agents.ppo import networks as networks_module  # pylint: disable=g-import-not-at-top
+    learning.cache_compilations(grasp_bank.cache_root() / 'jax')
+    networks = networks_module.make_networks(
+        action_size, config.hidden_sizes, config.initial_log_std, policy_size,
+        config.finger_shared, config.finger_index, config.bfloat16_matmuls)
+    built = learning.PPOLearner(networks, config, observation_size, settings['seed'],
+                                iterator=batches, policy_input_size=policy_size)
+    if saved:
+      built.restore(saved['learner'])
+    built.warm_up(settings['num_workers'], config.unroll_length, action_size)
+    return built
 
-  # 4. The learner, fed by the workers one iteration at a time.
-  networks = networks_module.make_networks(
-      action_size, config.hidden_sizes, config.initial_log_std, policy_size,
-      config.finger_shared, config.finger_index, config.bfloat16_matmuls)
   progress = dict(iteration=0, env_steps=0, wall_time_s=0.0)
   if saved:
     progress = {k: saved[k] for k in progress}
   batches = collection.Batches(
-      workers, lambda: collection.actor_variables(learner),
+      None, lambda: collection.actor_variables(learner),
       progress['iteration'], config.policy_lag,
       saved.get('pending_variables') if saved else None)
+  building = concurrent.futures.ThreadPoolExecutor(1).submit(build_learner, batches)
 
-  learner = learning.PPOLearner(networks, config, observation_size,
-                                settings['seed'], iterator=batches,
-                                policy_input_size=policy_size)
-  if saved:
-    learner.restore(saved['learner'])
-  elif settings.get('clone', {}).get('episodes'):
+  # 4. Workers on Ray: an existing cluster, or a local one.
+  import ray  # pylint: disable=g-import-not-at-top
+  ray.init(address=_RAY_ADDRESS.value, num_cpus=None if _RAY_ADDRESS.value
+           else settings['num_workers'], include_dashboard=False,
+           log_to_driver=False, logging_level='ERROR')
+  batches.workers = [collection.RemoteWorker.remote(settings['task'], task_kwargs, config,
+                                                    settings['seed'], i)
+                     for i in range(settings['num_workers'])]
+  learner = building.result()
+  if not saved and settings.get('clone', {}).get('episodes'):
     from agents.ppo import cloning  # pylint: disable=g-import-not-at-top
     clone = settings['clone']
     sgs_episodes = round(clone['episodes'] * clone.get('sgs_fraction', 0.0))

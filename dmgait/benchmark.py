@@ -2,6 +2,10 @@
 
     python -m dmgait.benchmark --task gait_cube_z --steps 2000
 
+The default physics (`dmgait.task.PHYSICS`) is timed against --reference, the
+2 ms steps that every task used before the physics-step study, alternating in
+--rounds so that the machine's drift reaches both alike.
+
 Each control step is timed twice on the same state: once as `env.step(action)`,
 once as the same number of bare `mujoco.mj_step` calls on a copy of the data
 taken just before it, with the set-points the step applied. Their ratio is the
@@ -21,10 +25,6 @@ import numpy as np
 from dmgait import suite
 from dmgait import task as task_module
 
-_TASK = flags.DEFINE_string('task', 'gait_cube_z', 'Task of the hand domain.')
-_STEPS = flags.DEFINE_integer('steps', 2000, 'Control steps to time per environment.')
-_RESETS = flags.DEFINE_integer('resets', 200, 'Resets to time.')
-_SEED = flags.DEFINE_integer('seed', 0, 'Seed of the episodes and the actions.')
 _BLOCK = 50  # Steps per block of the median ratio.
 
 
@@ -68,29 +68,50 @@ def ratios(env_seconds, raw_seconds, block=_BLOCK):
 
 def main(argv):
   del argv  # Unused.
-  env = suite.load('hand', _TASK.value, task_kwargs=dict(random=_SEED.value))
+  try:
+    reference = task_module.parse_physics(flags.FLAGS.reference)
+    env = suite.load('hand', flags.FLAGS.task, task_kwargs=dict(random=flags.FLAGS.seed))
+  except ValueError as e:
+    raise SystemExit(f'error: {e}') from None
+  slow = suite.load('hand', flags.FLAGS.task, task_kwargs=dict(random=flags.FLAGS.seed, physics=reference))
   stock = composer.Environment(
-      suite.load('hand', _TASK.value).task, time_limit=task_module.TIME_LIMIT,
-      random_state=_SEED.value, strip_singleton_obs_buffer_dim=True)
-  substeps = round(env.control_timestep() / env.physics.timestep())
-  print(f'{_TASK.value}: {substeps} physics steps of {env.physics.timestep() * 1e3:g} ms '
-        f'per control step, {_STEPS.value} control steps each')
-  for name, environment in (('dmgait Environment', env),
-                            ('composer.Environment', stock)):
-    env_s, raw_s = time_steps(environment, _STEPS.value, _SEED.value)
-    total, median = ratios(env_s, raw_s)
-    print(f'  {name:21s} {_STEPS.value / env_s.sum():7.0f} control steps/s   '
-          f'env.step / raw mj_step = {total:.3f} (median of {_BLOCK}-step blocks '
-          f'{median:.3f})   (raw: {_STEPS.value * substeps / raw_s.sum():.0f} mj_step/s)')
+      suite.load('hand', flags.FLAGS.task).task, time_limit=task_module.TIME_LIMIT,
+      random_state=flags.FLAGS.seed, strip_singleton_obs_buffer_dim=True)
+  rates = {}
+  for name, environment in (('dmgait Environment', env), ('composer.Environment', stock),
+                            (f'reference {flags.FLAGS.reference}', slow)):
+    substeps = round(environment.control_timestep() / environment.physics.timestep())
+    print(f'{name}: {substeps} physics steps of {environment.physics.timestep() * 1e3:g} ms '
+          f'per control step, {flags.FLAGS.steps} control steps a round')
+  for round_ in range(flags.FLAGS.rounds):
+    for name, environment in (('dmgait Environment', env), ('composer.Environment', stock),
+                              ('reference', slow)):
+      env_s, raw_s = time_steps(environment, flags.FLAGS.steps, flags.FLAGS.seed + round_)
+      total, median = ratios(env_s, raw_s)
+      substeps = round(environment.control_timestep() / environment.physics.timestep())
+      rates.setdefault(name, []).append(flags.FLAGS.steps / env_s.sum())
+      print(f'  {name:21s} {flags.FLAGS.steps / env_s.sum():7.0f} control steps/s   '
+            f'env.step / raw mj_step = {total:.3f} (median of {_BLOCK}-step blocks '
+            f'{median:.3f})   (raw: {flags.FLAGS.steps * substeps / raw_s.sum():.0f} mj_step/s)')
+  speedups = [a / b for a, b in zip(rates['dmgait Environment'], rates['reference'])]
+  print(f'  default / reference control steps/s: {np.median(speedups):.2f} '
+        f'(median of rounds: {", ".join(f"{x:.2f}" for x in speedups)})')
   start = time.perf_counter()
-  for _ in range(_RESETS.value):
+  for _ in range(flags.FLAGS.resets):
     env.reset()
-  reset_ms = (time.perf_counter() - start) / _RESETS.value * 1e3
+  reset_ms = (time.perf_counter() - start) / flags.FLAGS.resets * 1e3
   print(f'  reset from the bank: {reset_ms:.3f} ms '
         f'({len(env.task.initializer.bank["qpos"])} grasps)')
-  env.close()
-  stock.close()
+  for environment in (env, stock, slow):
+    environment.close()
 
 
 if __name__ == '__main__':
+  # Defined here, not on import: the physics-step study imports `time_steps`.
+  flags.DEFINE_string('task', 'gait_cube_z', 'Task of the hand domain.')
+  flags.DEFINE_integer('steps', 2000, 'Control steps to time per environment.')
+  flags.DEFINE_integer('resets', 200, 'Resets to time.')
+  flags.DEFINE_integer('seed', 0, 'Seed of the episodes and the actions.')
+  flags.DEFINE_string('reference', 'timestep=0.002', 'Physics to compare the default with (PhysicsOptions fields, e.g. timestep=0.002).')
+  flags.DEFINE_integer('rounds', 3, 'Rounds of the default and the reference, one after the other.', lower_bound=1)
   app.run(main)

@@ -80,6 +80,14 @@ class Environment(composer.Environment):
     super()._recompile_physics_and_update_observables()
     self._physics_steps_per_control_step = self._n_sub_steps
     self._n_sub_steps = 1
+    # Looked up once per compiled model, not once per step.
+    self._model, self._data = self._physics.model.ptr, self._physics.data.ptr
+    self._options = self._model.opt
+    self._warnings = self._data.warning.number  # A live view of MuJoCo's counters.
+
+  def close(self):
+    self._model = self._data = self._options = self._warnings = None
+    super().close()
 
   def _make_observation_updater(self):
     pad = (self._delayed_observation_padding ==
@@ -88,15 +96,20 @@ class Environment(composer.Environment):
                                self._strip_singleton_obs_buffer_dim, pad)
 
   def _substep(self, action):
-    physics = self._physics
-    model, data = physics.model.ptr, physics.data.ptr
-    with physics.check_invalid_state():
-      if self._physics_steps_per_control_step > 1:
-        options = model.opt
-        options.disableflags |= _SENSORS_OFF
-        try:
-          mujoco.mj_step(model, data, self._physics_steps_per_control_step - 1)
-        finally:
-          options.disableflags &= ~_SENSORS_OFF
-      mujoco.mj_step(model, data)
+    model, data, options = self._model, self._data, self._options
+    before = self._warnings.tolist()
+    if self._physics_steps_per_control_step > 1:
+      options.disableflags |= _SENSORS_OFF
+      try:
+        mujoco.mj_step(model, data, self._physics_steps_per_control_step - 1)
+      finally:
+        options.disableflags &= ~_SENSORS_OFF
+    mujoco.mj_step(model, data)
+    after = self._warnings.tolist()
+    if after != before:
+      # A divergence (or another MuJoCo warning): replay the counts under
+      # dm_control's check, which raises PhysicsError or logs as it always does.
+      self._warnings[:] = before
+      with self._physics.check_invalid_state():
+        self._warnings[:] = after
     self._observation_updater.update()

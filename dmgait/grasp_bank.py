@@ -22,10 +22,14 @@ from dmgait import atomic
 _ARRAYS = ('qpos', 'qvel', 'ctrl', 'contacts')  # Every bank has these; some more.
 
 
+def cache_root() -> pathlib.Path:
+  """dmgait's cache on disk: `$DMGAIT_CACHE`, or `~/.cache/dmgait`."""
+  return pathlib.Path(os.environ.get('DMGAIT_CACHE') or pathlib.Path.home() / '.cache' / 'dmgait')
+
+
 def default_dir() -> pathlib.Path:
-  """`$DMGAIT_CACHE`, or `~/.cache/dmgait`, followed by `grasps/`."""
-  root = os.environ.get('DMGAIT_CACHE') or pathlib.Path.home() / '.cache' / 'dmgait'
-  return pathlib.Path(root) / 'grasps'
+  """Where grasp banks live: `grasps/` in the cache."""
+  return cache_root() / 'grasps'
 
 
 def model_key(model: mujoco.MjModel, params: dict) -> str:

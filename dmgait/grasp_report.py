@@ -16,12 +16,6 @@ from dmgait import objects
 from dmgait import suite
 from dmgait import task
 
-_AXIS = flags.DEFINE_enum('axis', 'z', ['x', 'y', 'z'], 'Axis of the tasks to report.')
-_GRASPS = flags.DEFINE_integer('grasps', 100, 'Banked grasps to test for stability.')
-_HOLD = flags.DEFINE_float('hold', 10.0, 'Seconds of zero action a grasp must survive.')
-_SHAPES = flags.DEFINE_list('shapes', list(objects.SHAPES), 'Objects to report.')
-
-
 def seconds_held(env, limit):
   """Runs zero actions from the current reset; returns seconds until the drop."""
   zero = np.zeros(env.action_spec().shape)
@@ -35,18 +29,18 @@ def seconds_held(env, limit):
 def main(argv):
   del argv  # Unused.
   print(f'{"task":24s} {"accept":>7s}  contacts 0..5 of banked grasps'
-        f'   held {_HOLD.value:g} s   fixed grasp held')
-  for shape in _SHAPES.value:
-    name = f'gait_{shape}_{_AXIS.value}'
+        f'   held {flags.FLAGS.hold:g} s   fixed grasp held')
+  for shape in flags.FLAGS.shapes:
+    name = f'gait_{shape}_{flags.FLAGS.axis}'
     env = suite.load('hand', name, task_kwargs=dict(random=0))
     env.reset()
     sampler = env.task.initializer
     held = 0
-    count = min(_GRASPS.value, len(sampler.bank['qpos']))
+    count = min(flags.FLAGS.grasps, len(sampler.bank['qpos']))
     for i in range(count):
       env.reset()
       sampler.restore(env.physics, i)  # Grasp i, not a random draw.
-      held += seconds_held(env, _HOLD.value) >= _HOLD.value
+      held += seconds_held(env, flags.FLAGS.hold) >= flags.FLAGS.hold
     fixed = suite.load('hand', name, task_kwargs=dict(random=0, init='fixed'))
     fixed.reset()
     fixed_held = seconds_held(fixed, task.TIME_LIMIT)
@@ -58,4 +52,9 @@ def main(argv):
 
 
 if __name__ == '__main__':
+  # Defined here, not on import: the physics-step study imports `seconds_held`.
+  flags.DEFINE_enum('axis', 'z', ['x', 'y', 'z'], 'Axis of the tasks to report.')
+  flags.DEFINE_integer('grasps', 100, 'Banked grasps to test for stability.')
+  flags.DEFINE_float('hold', 10.0, 'Seconds of zero action a grasp must survive.')
+  flags.DEFINE_list('shapes', list(objects.SHAPES), 'Objects to report.')
   app.run(main)

@@ -11,6 +11,7 @@ gait, or at states that a search of random moves reached from SGS grasps.
 from dm_control import composer
 import mujoco
 import numpy as np
+import tqdm
 
 from dmgait import grasp
 from dmgait import grasp_bank
@@ -274,25 +275,33 @@ class StableGraspSampler(_SettledGrasps):
 
   def _make_bank(self, physics, key):
     return grasp_bank.load_or_build(
-        self.bank_path(), key, lambda: self._sample_bank(physics))
+        self.bank_path(key), key, lambda: self._sample_bank(physics))
 
-  def bank_path(self, prefix=''):
-    name = f'{prefix}{self._object.shape}_{"_".join(f"{a:+.3f}" for a in self._axis)}.npz'
+  def bank_path(self, key, prefix=''):
+    """Where the bank of `key` lives: banks of other models or settings lie beside it."""
+    axis = '_'.join(f'{a:+.3f}' for a in self._axis)
+    name = f'{prefix}{self._object.shape}_{axis}_{key[:12]}.npz'
     path = grasp_bank.default_dir() if self._cache_dir is None else self._cache_dir
     return f'{path}/{name}'
 
   def _sample_bank(self, physics):
     rng = np.random.RandomState(self._sampler['seed'])
     rows, attempts = [], 0
-    while len(rows) < self._sampler['bank_size']:
-      attempts += 1
-      state = self.settle(physics, *self.sample_pose(physics, rng))
-      if state.num_contacts >= self._sampler['min_contacts'] and not state.dropped:
-        rows.append(_snapshot(physics, state))
-      if attempts > 100 * self._sampler['bank_size']:
-        raise RuntimeError(
-            f'Stable Grasp Sampling kept {len(rows)} of {attempts} grasps of the '
-            f'{self._object.shape}; the annulus or the hand cannot hold it.')
+    # Built once per model and settings, then cached: say so, and show progress.
+    bar = tqdm.tqdm(total=self._sampler['bank_size'], unit='grasp', leave=False,
+                    desc=f'Sampling stable grasps of the {self._object.shape} (once, then cached)',
+                    mininterval=2.0)
+    with bar:
+      while len(rows) < self._sampler['bank_size']:
+        attempts += 1
+        state = self.settle(physics, *self.sample_pose(physics, rng))
+        if state.num_contacts >= self._sampler['min_contacts'] and not state.dropped:
+          rows.append(_snapshot(physics, state))
+          bar.update()
+        if attempts > 100 * self._sampler['bank_size']:
+          raise RuntimeError(
+              f'Stable Grasp Sampling kept {len(rows)} of {attempts} grasps of the '
+              f'{self._object.shape}; the annulus or the hand cannot hold it.')
     return _stack(rows, attempts)
 
   def sample_pose(self, physics, rng):
@@ -429,7 +438,7 @@ class ExploredGrasps(_SettledGrasps):
   def _make_bank(self, physics, key):
     roots = self._roots.ensure_bank(physics)
     return grasp_bank.load_or_build(
-        self._roots.bank_path('explored_'), key, lambda: self._grow(physics, roots))
+        self._roots.bank_path(key, 'explored_'), key, lambda: self._grow(physics, roots))
 
   def _grow(self, physics, roots):
     s = self._search

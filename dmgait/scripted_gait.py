@@ -28,7 +28,7 @@ GROUPS = ((0, 2), (1, 3), (4,))
 class ScriptedGait:
   """A policy (timestep -> action) that finger-gaits the object about z."""
 
-  def __init__(self, env, stroke=0.7, speed=0.035, lift=0.012, press=0.1,
+  def __init__(self, env, stroke=0.7, speed=0.035, lift=0.008, press=0.1,
                groups=GROUPS, recentre=0.0):
     """Builds the controller for one environment.
 
@@ -36,7 +36,9 @@ class ScriptedGait:
       env: a dmgait environment of a z-axis task with the fixed initial grasp.
       stroke: how far (rad) the fingertips slide around the object per gait.
       speed: how far (rad) they slide per control step.
-      lift: how far (m) a fingertip moves out of contact to go back.
+      lift: how far (m) a fingertip moves out of contact to go back. Each gait
+        lifts the sphere a little; with 12 mm it climbed out of the grasp
+        before 30 s at 5 and 10 ms physics steps, with 8 mm it stays.
       press: the fraction of the touching distance a fingertip presses in.
       groups: the fingers moved back together, in order.
       recentre: 0 plays the gait about the grasp centre, open loop. Above 0,

@@ -13,6 +13,7 @@ The episode ends with discount 0 when the object is dropped: it touches the palm
 or the table, or its centre strays out of the fingers' reach (`dmgait.grasp`).
 """
 
+import dataclasses
 import math
 
 from dm_control import composer
@@ -26,12 +27,9 @@ from dmgait import grasp
 R_MAX = 0.5
 PHI_MAX = 0.5
 
-# Physics at 500 Hz: fingertip contacts on a 0.1 kg object stay stiff and stable
-# with the implicit-fast integrator. Control at 20 Hz, as Hora and MuJoCo
-# Playground's LEAP tasks, so one action moves the set-points for 25 physics
-# steps. 30 s episodes (600 steps) leave room for several finger gaits; every
-# task uses the same three numbers so returns compare across objects and axes.
-PHYSICS_TIMESTEP = 0.002
+# Control at 20 Hz, as Hora and MuJoCo Playground's LEAP tasks. 30 s episodes
+# (600 steps) leave room for several finger gaits; every task uses the same
+# numbers so returns compare across objects and axes.
 CONTROL_TIMESTEP = 0.05
 TIME_LIMIT = 30.0
 
@@ -48,6 +46,84 @@ OBSERVATION_COMPONENTS = {
 }
 
 
+@dataclasses.dataclass(frozen=True)
+class PhysicsOptions:
+  """The MuJoCo step and solver settings of a task (MJCF's `<option>`).
+
+  The field defaults are MuJoCo's own; `PHYSICS` is what every task uses.
+
+  Attributes:
+    timestep: the physics step (s); it must divide the 50 ms control step.
+    iterations: the constraint solver's most iterations per step.
+    ls_iterations: its most line-search iterations per iteration.
+    noslip_iterations: iterations of the no-slip post-pass; 0 turns it off.
+    impratio: frictional to normal impedance of elliptic cones.
+    cone: the friction cone, 'elliptic' or 'pyramidal'.
+  """
+  timestep: float = 0.002
+  iterations: int = 100
+  ls_iterations: int = 50
+  noslip_iterations: int = 0
+  impratio: float = 10.0
+  cone: str = 'elliptic'
+
+  def __post_init__(self):
+    substeps = CONTROL_TIMESTEP / self.timestep if self.timestep > 0 else 0
+    if not (math.isfinite(substeps) and substeps >= 1
+            and abs(substeps - round(substeps)) < 1e-6):
+      raise ValueError(f'physics timestep must divide the control step '
+                       f'({CONTROL_TIMESTEP} s), got {self.timestep}.')
+    if self.iterations < 1 or self.ls_iterations < 1 or self.noslip_iterations < 0:
+      raise ValueError(f'iterations and ls_iterations must be >= 1 and noslip_iterations '
+                       f'>= 0, got {self.iterations}, {self.ls_iterations}, '
+                       f'{self.noslip_iterations}.')
+    if not self.impratio >= 1:
+      raise ValueError(f'impratio must be >= 1, got {self.impratio}.')
+    if self.cone not in ('elliptic', 'pyramidal'):
+      raise ValueError(f"cone must be 'elliptic' or 'pyramidal', got {self.cone!r}.")
+
+  @classmethod
+  def of(cls, options):
+    """`options` as PhysicsOptions: None (the default), a dict of fields, or one."""
+    if options is None or isinstance(options, cls):
+      return options or PHYSICS
+    unknown = set(options) - {f.name for f in dataclasses.fields(cls)}
+    if unknown:
+      raise ValueError(f'Unknown physics options {sorted(unknown)}; allowed: '
+                       f'{", ".join(f.name for f in dataclasses.fields(cls))}.')
+    return dataclasses.replace(PHYSICS, **options)
+
+
+def parse_physics(text):
+  """`timestep=0.01,cone=pyramidal` as the dict of `PhysicsOptions` fields it names.
+
+  Raises:
+    ValueError: for a malformed pair, an unknown field or a bad value.
+  """
+  types = {f.name: f.type for f in dataclasses.fields(PhysicsOptions)}
+  options = {}
+  for item in filter(None, text.split(',')):
+    key, sep, value = item.partition('=')
+    if not sep:
+      raise ValueError(f'physics settings are key=value pairs, got {item!r} in {text!r}.')
+    try:
+      options[key] = types.get(key, str)(value)
+    except ValueError:
+      raise ValueError(f'physics option {key} takes a number, got {value!r}.') from None
+  PhysicsOptions.of(options)  # Checks the names and the values.
+  return options
+
+
+# Every task's physics: 10 ms steps, 5 to a control step, as MuJoCo Playground's
+# LEAP tasks, and MuJoCo's solver otherwise. Chosen by the physics-step study
+# (`agents/physics_study.py`, docs/benchmarks.md): against 2 ms steps, banked
+# grasps, held grasps, touch readings, the scripted gait and the policy trained
+# at 2 ms stay within the noise, and a control step costs less than half as
+# much. The solver needs about 3 iterations a step here, so its limits do not
+# bind; a pyramidal cone is cheaper but holds fewer SGS grasps of the sphere.
+PHYSICS = PhysicsOptions(timestep=0.01)
+
+
 def unit_axis(axis):
   """`axis` scaled to unit length; ValueError unless a finite non-zero 3-vector."""
   axis = np.asarray(axis, float)
@@ -62,7 +138,8 @@ class Gait(composer.Task):
   def __init__(self, hand, obj, axis, initializer,
                observations=tuple(OBSERVATION_COMPONENTS),
                action_scale=ACTION_SCALE, perturbation_force=0.0,
-               perturbation_rate=10.0, drop_penalty=0.0, log_observables=False):
+               perturbation_rate=10.0, drop_penalty=0.0, log_observables=False,
+               physics=None):
     """Builds the task.
 
     Args:
@@ -80,6 +157,8 @@ class Gait(composer.Task):
         incentive to end an episode early (see the README).
       log_observables: also put the reward's inputs and the object's state in
         every observation, for logging (the policy must not read them).
+      physics: `PhysicsOptions`, or a dict of some of their fields; None for
+        `PHYSICS`.
     """
     unknown = set(observations) - set(OBSERVATION_COMPONENTS)
     if unknown or not observations:
@@ -107,7 +186,10 @@ class Gait(composer.Task):
     self._arena.attach(hand)
     self._arena.add_free_entity(obj)
     self._monitor = grasp.GraspMonitor(self._arena, hand, obj)
-    self.set_timesteps(CONTROL_TIMESTEP, PHYSICS_TIMESTEP)
+    self._physics_options = PhysicsOptions.of(physics)
+    self._arena.mjcf_model.option.set_attributes(**{
+        k: v for k, v in dataclasses.asdict(self._physics_options).items() if k != 'timestep'})
+    self.set_timesteps(CONTROL_TIMESTEP, self._physics_options.timestep)
 
     for component, name in OBSERVATION_COMPONENTS.items():
       getattr(hand.observables, name).enabled = component in observations
@@ -132,6 +214,10 @@ class Gait(composer.Task):
   @property
   def task_observables(self):
     return self._task_observables
+
+  @property
+  def physics_options(self):
+    return self._physics_options
 
   @property
   def hand(self):

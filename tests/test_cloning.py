@@ -9,7 +9,7 @@ from agents.ppo import config as config_module
 from dmgait import suite
 from tests import conftest
 
-STEPS = 601  # A whole 30 s episode (601 control steps, as in test_run_ppo.py).
+STEPS = 600  # A whole 30 s episode of 50 ms control steps.
 
 
 @pytest.mark.parametrize('init', ['fixed', 'sgs'])

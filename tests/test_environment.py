@@ -11,7 +11,7 @@ import pytest
 from dmgait import benchmark
 from dmgait import task as task_module
 
-SUBSTEPS = round(task_module.CONTROL_TIMESTEP / task_module.PHYSICS_TIMESTEP)
+SUBSTEPS = round(task_module.CONTROL_TIMESTEP / task_module.PHYSICS.timestep)
 
 
 def _raw_copy(env):
@@ -77,7 +77,9 @@ def test_the_benchmark_command_runs_and_its_median_ignores_a_burst():
   assert total == pytest.approx(1.3 / 0.2) and median == pytest.approx(2.0)
   result = subprocess.run(
       [sys.executable, '-m', 'dmgait.benchmark', '--task', 'gait_sphere_z', '--steps', '100',
-       '--resets', '5'], capture_output=True, text=True,
+       '--resets', '5', '--rounds', '2'], capture_output=True, text=True,
       env=dict(os.environ, PYTHONWARNINGS='ignore'))
   assert result.returncode == 0, result.stderr[-2000:]
-  assert result.stdout.count('env.step / raw mj_step') == 2
+  assert result.stdout.count('env.step / raw mj_step') == 3 * 2  # Three environments a round.
+  assert 'reference timestep=0.002: 25 physics steps of 2 ms' in result.stdout
+  assert 'default / reference control steps/s' in result.stdout

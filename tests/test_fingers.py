@@ -8,6 +8,7 @@ from agents.ppo import acting
 from agents.ppo import collection
 from agents.ppo import fingers
 from agents.ppo import networks
+from agents.ppo import numpy_policy
 from dmgait import suite
 
 KEYS = ('hand/fingertip_contact_forces', 'hand/fingertip_contact_normals',
@@ -59,7 +60,7 @@ def _policies(finger_shared, finger_index, observation):
   params = nets.init(jax.random.PRNGKey(3), acting.flatten(observation, KEYS, finger_shared))
   params = jax.tree.map(lambda p: p + 0.1 * np.random.RandomState(4).normal(size=p.shape),
                         params)
-  fast = networks.NumpyPolicy(params, finger_shared, finger_index)
+  fast = numpy_policy.NumpyPolicy(params, finger_shared, finger_index)
   assert fast.input_size == 65
   return nets, params, fast
 

@@ -46,7 +46,11 @@ def test_reset_draws_from_the_bank_without_recompiling(make_env):
     assert matches.any(), 'the reset state is not a banked grasp'
 
 
-def test_bank_is_reused_then_rebuilt_when_the_model_changes(tmp_path):
+def _bank_files(directory):
+  return sorted(p for p in os.listdir(directory) if p.endswith('.npz'))
+
+
+def test_bank_is_reused_and_a_changed_model_gets_its_own(tmp_path):
   kwargs = dict(random=0, bank_size=6, cache_dir=str(tmp_path))
   env = suite.load('hand', 'gait_sphere_z', task_kwargs=kwargs)
   env.reset()
@@ -59,21 +63,41 @@ def test_bank_is_reused_then_rebuilt_when_the_model_changes(tmp_path):
   changed = suite.load('hand', 'gait_sphere_z', task_kwargs=kwargs)
   changed.task.object.geom.friction = (0.8, 0.005, 0.0001)
   changed.reset()  # Recompiles the changed MJCF on the first reset.
-  assert str(np.load(path)['key']) != key
+  (other,) = set(_bank_files(tmp_path)) - {os.path.basename(path)}
+  assert str(np.load(tmp_path / other)['key']) != key
   np.testing.assert_array_equal(
       changed.task.initializer.bank['qpos'].shape, (6, changed.physics.model.nq))
+  assert os.stat(path).st_mtime_ns == stamp, 'the first model\'s bank was overwritten'
   for e in (env, again, changed):
     e.close()
 
 
-def test_bank_is_rebuilt_when_sampler_parameters_change(tmp_path):
+def test_each_physics_setting_keeps_its_own_bank(tmp_path):
+  kwargs = dict(random=0, bank_size=4, cache_dir=str(tmp_path))
+  first = suite.load('hand', 'gait_sphere_z', task_kwargs=kwargs)
+  first.reset()
+  (path,) = _bank_files(tmp_path)
+  stamp = os.stat(tmp_path / path).st_mtime_ns
+  longer = suite.load('hand', 'gait_sphere_z',
+                      task_kwargs=dict(kwargs, physics=dict(timestep=0.005)))
+  longer.reset()
+  assert len(_bank_files(tmp_path)) == 2
+  again = suite.load('hand', 'gait_sphere_z', task_kwargs=kwargs)
+  again.reset()
+  assert os.stat(tmp_path / path).st_mtime_ns == stamp, 'a bank was rebuilt'
+  for e in (first, longer, again):
+    e.close()
+
+
+def test_other_sampler_parameters_get_their_own_bank(tmp_path):
   env = suite.load('hand', 'gait_sphere_z',
                    task_kwargs=dict(random=0, bank_size=4, cache_dir=str(tmp_path)))
   env.reset()
   bigger = suite.load('hand', 'gait_sphere_z',
                       task_kwargs=dict(random=0, bank_size=7, cache_dir=str(tmp_path)))
   bigger.reset()
-  assert len(np.load(_bank_file(tmp_path))['qpos']) == 7
+  sizes = sorted(len(np.load(tmp_path / p)['qpos']) for p in _bank_files(tmp_path))
+  assert sizes == [4, 7]
   env.close()
   bigger.close()
 

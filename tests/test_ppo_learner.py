@@ -11,6 +11,7 @@ from agents.ppo import learning
 from agents.ppo import loading
 from agents.ppo import networks
 from agents.ppo import normalization
+from agents.ppo import numpy_policy
 
 
 def numpy_gae(rewards, ends, values, discount, lam):
@@ -114,9 +115,9 @@ def test_numpy_policy_matches_the_haiku_networks(bfloat16):
   params = nets.init(jax.random.PRNGKey(3), np.zeros(20))
   params = jax.tree.map(lambda p: p + 0.1 * np.random.RandomState(4).normal(size=p.shape),
                         params)  # Move the head away from its near-zero start.
-  fast = networks.NumpyPolicy(params, bfloat16=bfloat16)
+  fast = numpy_policy.NumpyPolicy(params, bfloat16=bfloat16)
   if bfloat16:  # The rounding is what the actors must share with the learner.
-    unrounded = networks.NumpyPolicy(params)
+    unrounded = numpy_policy.NumpyPolicy(params)
     observation = np.random.RandomState(0).normal(size=20)
     error = np.abs(unrounded.mean(observation) - nets.apply(params, observation)[0].loc).max()
     assert error > 1e-3
@@ -147,7 +148,7 @@ def test_a_bfloat16_actor_acts_with_the_learners_rounded_policy():
   mean = actor._policy.mean(observation)  # pylint: disable=protected-access
   behaviour = actor._policy.log_prob(action, mean)  # pylint: disable=protected-access
   matched = abs(behaviour - float(policy.log_prob(action)))
-  float64 = networks.NumpyPolicy(params)
+  float64 = numpy_policy.NumpyPolicy(params)
   unrounded = abs(float64.log_prob(action, float64.mean(observation)) - behaviour)
   assert matched < 1e-4 and unrounded > 1e-3
 
@@ -157,7 +158,7 @@ def test_a_privileged_value_sees_what_the_policy_does_not():
   params = nets.init(jax.random.PRNGKey(3), np.zeros(28))
   params = jax.tree.map(lambda p: p + 0.1 * np.random.RandomState(4).normal(size=p.shape),
                         params)
-  fast = networks.NumpyPolicy(params)
+  fast = numpy_policy.NumpyPolicy(params)
   assert fast.input_size == 20
   observation = np.random.RandomState(0).normal(size=28)
   changed = observation.copy()
@@ -236,3 +237,16 @@ def test_the_observation_normaliser_can_be_kept_as_it_is(update):
   after = learner.get_variables(['observation_statistics'])[0]
   assert (after.count == before.count + 128) == update
   assert np.array_equal(after.mean, before.mean) != update
+
+
+def test_a_warm_up_compiles_and_learns_nothing():
+  config = config_module.PPOConfig(num_minibatches=2, num_epochs=2, hidden_sizes=(16, 16))
+  nets = networks.make_networks(3, config.hidden_sizes, config.initial_log_std)
+  warmed, cold = (learning.PPOLearner(nets, config, 6, seed=0, iterator=None)
+                  for _ in range(2))
+  warmed.warm_up(2, 64, 3)
+  segments = _batch(np.random.RandomState(4))
+  for learner in (warmed, cold):
+    learner.learn(segments)
+  for a, b in zip(jax.tree.leaves(warmed.save()), jax.tree.leaves(cold.save())):
+    np.testing.assert_array_equal(a, b)

@@ -1,6 +1,7 @@
 """The training and evaluation commands, end to end on a tiny budget, with real Ray workers."""
 
 import csv
+import dataclasses
 import json
 import os
 import re
@@ -11,6 +12,7 @@ import numpy as np
 import pytest
 
 from agents.ppo import loading
+from dmgait import task as task_module
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 TINY = ['--unroll_length', '256', '--num_minibatches', '2', '--noprogress',
@@ -48,6 +50,7 @@ def test_smoke_run_writes_metrics_checkpoints_and_plot(tmp_path, workers, init, 
   assert settings['num_workers'] == workers and settings['init'] == init
   # By default the finger-shared policy where the hand's symmetry holds, one MLP elsewhere.
   assert settings['ppo']['finger_shared'] == task.endswith('_z')
+  assert settings['physics'] == dataclasses.asdict(task_module.PHYSICS)
 
 
 @pytest.mark.parametrize('exploration', [
@@ -129,7 +132,7 @@ def test_a_run_with_wide_sectors_gait_explored_starts_and_an_action_scale_evalua
   assert loading.task_kwargs(settings) == dict(
       init='sgs', observations=tuple(settings['observations']),
       drop_penalty=settings['drop_penalty'], action_scale=0.04,
-      sector=pytest.approx(np.deg2rad(72)))
+      sector=pytest.approx(np.deg2rad(72)), physics=dataclasses.asdict(task_module.PHYSICS))
   assert 'sector' not in loading.task_kwargs(settings, 'fixed')
   result = run('evaluate.py', '--run', str(run_dir), '--episodes', '1', '--json')
   assert result.returncode == 0, result.stderr[-3000:]
@@ -242,3 +245,13 @@ def test_the_benchmark_refuses_bad_input_with_one_line_errors():
                   "Unknown task 'gait_cup_z'")
   _one_line_error(run('benchmark_throughput.py', '--task', 'gait_sphere_y', '--finger_shared'),
                   '--finger_shared needs a z-axis task', 'gait_sphere_y')
+
+
+def test_workers_start_without_jax():
+  """A worker imports only what it runs: its policy is numpy, and JAX takes seconds to import."""
+  result = subprocess.run(
+      [sys.executable, '-c', 'import sys; from agents.ppo import collection; '
+       'print(sorted(m for m in ("jax", "haiku", "optax") if m in sys.modules))'],
+      capture_output=True, text=True, cwd=ROOT)
+  assert result.returncode == 0, result.stderr[-2000:]
+  assert result.stdout.strip() == '[]'

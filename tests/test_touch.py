@@ -4,50 +4,7 @@ import mujoco
 import numpy as np
 import pytest
 
-
-def _fingers_straight(env):
-  """Opens every finger straight up, set-points too, with nothing touching."""
-  physics = env.physics
-  hand = env.task.hand
-  index = np.array(physics.bind(hand.joints).qposadr)
-  physics.data.qpos[index] = 0.0
-  physics.data.qvel[:] = 0.0
-  hand.set_joint_setpoints(physics, np.zeros(15))
-
-
-def _press(env, finger, direction, force, seconds=0.3):
-  """Rests the cube on fingertip `finger` and pushes it along -direction.
-
-  Gravity is off so that `force` is the only load; the cube's face is square to
-  `direction`, centred on the fingertip.
-  """
-  physics = env.physics
-  physics.model.opt.gravity[:] = 0.0
-  _fingers_straight(env)
-  physics.forward()
-  tip = physics.bind(env.task.hand.fingertips[finger])
-  radius = float(tip.size[0])
-  obj = env.task.object
-  start = obj.qpos_address
-  half = float(physics.bind(obj.geom).size[0])
-  direction = np.asarray(direction, float) / np.linalg.norm(direction)
-  physics.data.qpos[start:start + 3] = tip.xpos + (radius + half - 1e-4) * direction
-  # Turn the cube so that its local -z face looks along -direction.
-  quat = np.zeros(4)
-  z = np.array([0.0, 0.0, 1.0])
-  axis = np.cross(z, direction)
-  angle = np.arccos(np.clip(z @ direction, -1, 1))
-  if np.linalg.norm(axis) < 1e-9:
-    axis = np.array([1.0, 0, 0])
-  mujoco.mju_axisAngle2Quat(quat, axis / np.linalg.norm(axis), angle)
-  physics.data.qpos[start + 3:start + 7] = quat
-  physics.data.xfrc_applied[obj.body_id, :3] = -force * direction
-  # Steps the physics alone: the task would end the episode, as the cube is
-  # out of the grasp.
-  physics.step(int(seconds / physics.timestep()))
-  physics.forward()
-  env.task.hand.after_step(physics, env.random_state)
-  return tip, radius
+from dmgait import probes
 
 
 @pytest.fixture
@@ -64,7 +21,7 @@ def cube_env(make_env):
 ])
 def test_pressed_fingertip_reads_force_position_and_normal(
     cube_env, finger, direction, force):
-  tip, radius = _press(cube_env, finger, direction, force)
+  tip, radius = probes.press(cube_env, finger, direction, force)
   touch = cube_env.task.hand.touch
   direction = np.asarray(direction) / np.linalg.norm(direction)
   expected_contact = tip.xpos + radius * direction  # The hand frame is the world.
@@ -99,7 +56,7 @@ def test_no_contact_reads_zeros(cube_env):
   physics = cube_env.physics
   start = cube_env.task.object.qpos_address
   physics.data.qpos[start:start + 3] = (0.3, 0.3, 0.3)  # Far from the hand.
-  _fingers_straight(cube_env)
+  probes.fingers_straight(cube_env)
   physics.forward()
   cube_env.task.hand.after_step(physics, np.random.RandomState(0))
   touch = cube_env.task.hand.touch
@@ -110,7 +67,7 @@ def test_no_contact_reads_zeros(cube_env):
 def test_position_noise_reaches_the_normal(make_env):
   env = make_env('gait_cube_z', init='fixed', noise={'c': 0.005})
   env.reset()
-  tip, radius = _press(env, 0, (0.0, 0.0, 1.0), 1.0)
+  tip, radius = probes.press(env, 0, (0.0, 0.0, 1.0), 1.0)
   touch = env.task.hand.touch
   errors = [np.linalg.norm(touch.positions[0] - (tip.xpos + radius * np.array([0, 0, 1.0])))]
   normals = [touch.normals[0].copy()]

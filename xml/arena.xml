@@ -1,7 +1,8 @@
 <!-- The hand's world: a table under the palm, soft light without shadows (software
   rendering spends most of its time on shadows), and the two cameras. -->
 <mujoco model="arena">
-  <option timestep="0.002" integrator="implicitfast" gravity="0 0 -9.81" cone="elliptic" impratio="10"/>
+  <!-- The task sets the step and the solver (dmgait.task.PhysicsOptions). -->
+  <option integrator="implicitfast" gravity="0 0 -9.81"/>
   <visual>
     <headlight ambient="0.4 0.4 0.4" diffuse="0.6 0.6 0.6" specular="0.1 0.1 0.1"/>
     <quality shadowsize="0"/>

@@ -11,7 +11,7 @@ from acme import core
 import numpy as np
 
 from agents.ppo import fingers
-from agents.ppo import networks
+from agents.ppo import numpy_policy
 from agents.ppo import noise
 
 # What an actor takes from its variable source (the learner) at every update.
@@ -113,7 +113,7 @@ class PPOActor(core.Actor):
     del wait  # Variables are always fetched synchronously.
     params, self._statistics, self._return_statistics = self._source.get_variables(
         VARIABLE_NAMES)
-    self._policy = networks.NumpyPolicy(params, self._config.finger_shared,
+    self._policy = numpy_policy.NumpyPolicy(params, self._config.finger_shared,
                                          self._config.finger_index,
                                          self._config.bfloat16_matmuls)
     if self._deterministic:  # Acting alone needs only the policy's inputs.

@@ -148,7 +148,7 @@ class Batches:
 
   def __init__(self, workers, variables, iteration, policy_lag, pending_variables=None):
     check_policy_lag(policy_lag)
-    self._workers = workers
+    self.workers = workers  # Ray actor handles; may be set after construction.
     self._variables = variables  # () -> the learner's variables, as the actors take them.
     self._iteration = iteration  # The iteration whose batch is collected next.
     self._lag = policy_lag
@@ -160,7 +160,7 @@ class Batches:
     if self._lag:
       self.pending_variables = variables
     shared = ray.put(variables)
-    self._pending = [w.collect.remote(shared, self._iteration) for w in self._workers]
+    self._pending = [w.collect.remote(shared, self._iteration) for w in self.workers]
     self._iteration += 1
 
   def __iter__(self):

@@ -29,6 +29,8 @@ def _to_finger_frames():
                    np.stack([zero, zero, one], -1)], -2)
 
 _TO_FINGER = _to_finger_frames()
+# Row j of finger i's view is finger (i + j)'s row.
+_VIEW_ORDER = (np.arange(NUM_FINGERS)[:, None] + np.arange(NUM_FINGERS)) % NUM_FINGERS
 
 
 def finger_shared_for(finger_shared, axis, task_name):
@@ -65,7 +67,10 @@ def views(rows, xp=np, with_index=False):
   then take turns, where the symmetric policy must move every finger of a
   symmetric grasp alike.
   """
-  turned = xp.stack([xp.roll(rows, -i, axis=-2) for i in range(NUM_FINGERS)], axis=-3)
+  if xp is np:  # One gather: an actor's five rolls of one row cost more.
+    turned = rows[..., _VIEW_ORDER, :]
+  else:
+    turned = xp.stack([xp.roll(rows, -i, axis=-2) for i in range(NUM_FINGERS)], axis=-3)
   turned = turned.reshape(turned.shape[:-2] + (-1,))
   if not with_index:
     return turned

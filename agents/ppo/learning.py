@@ -26,6 +26,13 @@ class TrainingState(NamedTuple):
   key: jax.Array
 
 
+def cache_compilations(directory):
+  """Keeps XLA's compiled programs in `directory`: later runs skip compiling (seconds)."""
+  jax.config.update('jax_compilation_cache_dir', str(directory))
+  jax.config.update('jax_persistent_cache_min_compile_time_secs', 0.0)
+  jax.config.update('jax_persistent_cache_min_entry_size_bytes', 0)
+
+
 def advantages_and_returns(rewards, ends, values, discount, gae_lambda):
   """GAE over [workers, time] segments whose every episode end is a cut.
 
@@ -106,6 +113,20 @@ class PPOLearner(core.Learner):
       return TrainingState(params, opt_state, key), jax.tree.map(jnp.mean, metrics)
 
     return update
+
+  def warm_up(self, num_segments, segment_length, action_size):
+    """Compiles the update and GAE for batches of this shape, learning nothing.
+
+    Run beside the first collection, so that the first iteration does not wait
+    for XLA; the state and statistics are left as they were.
+    """
+    size = num_segments * segment_length
+    zeros = lambda *shape: np.zeros(shape, np.float32)
+    self._gae(*(np.zeros((num_segments, segment_length)),) * 3)
+    batch = dict(observation=zeros(size, self._observation_statistics.mean.shape[0]),
+                 action=zeros(size, action_size), log_prob=zeros(size),
+                 advantage=zeros(size), target=zeros(size))
+    jax.block_until_ready(self._update(self._state, batch, 1.0))
 
   def step(self):
     """Learns from the next batch of segments: [workers, time, ...] arrays."""

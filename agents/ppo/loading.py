@@ -1,5 +1,6 @@
 """Loads a trained run (config.json and a checkpoint) into a deterministic actor."""
 
+import dataclasses
 import json
 import math
 import pathlib
@@ -8,6 +9,7 @@ from agents.ppo import acting
 from agents.ppo import checkpoints
 from agents.ppo import config as config_module
 from agents.ppo import normalization
+from dmgait import task as task_module
 
 
 class _Saved:
@@ -20,11 +22,17 @@ class _Saved:
     return [self._variables[name] for name in names]
 
 
+# Runs from before config.json recorded the physics trained with MuJoCo's
+# defaults (2 ms steps).
+PHYSICS_UNRECORDED = dataclasses.asdict(task_module.PhysicsOptions())
+
+
 def task_kwargs(settings, init=None, **overrides):
   """The task options a run trained with (`init` another initial state)."""
   init = init or settings['init']
   kwargs = dict(init=init, observations=tuple(settings['observations']),
-                drop_penalty=settings.get('drop_penalty', 0.0))
+                drop_penalty=settings.get('drop_penalty', 0.0),
+                physics=settings.get('physics', PHYSICS_UNRECORDED))
   if 'action_scale' in settings:  # Older runs used the default.
     kwargs['action_scale'] = settings['action_scale']
   if init == 'sgs' and 'sgs_sector_deg' in settings:  # Older runs used the default.

@@ -21,14 +21,14 @@ _SGS_OPTIONS = ('bank_size', 'cache_dir', 'settle_time', 'sector')
 TASK_OPTIONS = ('init', 'observations', 'noise', 'perturbation_force',
                 'perturbation_rate', 'drop_penalty', 'action_scale',
                 'log_observables', 'random', 'gait_fraction', 'explored_fraction',
-                'explore_expansions') + _SGS_OPTIONS
+                'explore_expansions', 'physics') + _SGS_OPTIONS
 
 
 def gait(shape, axis, init='sgs', observations=tuple(task_module.OBSERVATION_COMPONENTS),
          noise=None, perturbation_force=0.0, perturbation_rate=10.0,
          drop_penalty=0.0, action_scale=task_module.ACTION_SCALE,
          log_observables=False, random=None, gait_fraction=0.0,
-         explored_fraction=0.0, explore_expansions=30000,
+         explored_fraction=0.0, explore_expansions=30000, physics=None,
          environment_kwargs=None, **sgs_options):
   """Builds the environment that turns `shape` about `axis` (any unit 3-vector).
 
@@ -56,6 +56,8 @@ def gait(shape, axis, init='sgs', observations=tuple(task_module.OBSERVATION_COM
       object (`initializers.ExploredGrasps`), an exploration aid outside the
       paper that needs no model of a gait.
     explore_expansions: how many moves that search tries (about 5 ms each).
+    physics: the step and solver settings, `task.PhysicsOptions` or a dict of
+      some of their fields; None for the default, `task.PHYSICS`.
     environment_kwargs: keyword arguments of `composer.Environment`.
     **sgs_options: `bank_size`, `cache_dir`, `settle_time`, `sector` of the
       sampler (`initializers.StableGraspSampler`).
@@ -112,7 +114,7 @@ def gait(shape, axis, init='sgs', observations=tuple(task_module.OBSERVATION_COM
       hand, obj, axis, initializer, observations=tuple(observations),
       action_scale=action_scale, perturbation_force=perturbation_force,
       perturbation_rate=perturbation_rate, drop_penalty=drop_penalty,
-      log_observables=log_observables)
+      log_observables=log_observables, physics=physics)
   kwargs = dict(time_limit=task_module.TIME_LIMIT, random_state=random,
                 strip_singleton_obs_buffer_dim=True,
                 recompile_mjcf_every_episode=False)

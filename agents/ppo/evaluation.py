@@ -1,0 +1,52 @@
+"""Greedy-policy rollouts and their physical summary, for evaluations and studies."""
+
+import numpy as np
+
+from dmgait import metrics
+from dmgait import task as task_module
+
+
+def rollouts(env, actor, episodes, video_seconds=0.0, size=(240, 320)):
+  """Runs `episodes` of `actor` on a `metrics.PhysicalMetrics` environment.
+
+  Returns each episode's summary (with its return) and the first episode's
+  frames from the 'close' camera, up to `video_seconds` of simulated time.
+  """
+  summaries, frames = [], []
+  for episode in range(episodes):
+    timestep = env.reset()
+    total = 0.0
+    while not timestep.last():
+      if episode == 0 and len(frames) * env.control_timestep() < video_seconds:
+        frames.append(env.physics.render(*size, camera_id='close'))
+      timestep = env.step(actor.select_action(timestep.observation))
+      total += timestep.reward
+    summaries.append(dict(env.summary(), episode_return=total))
+  return summaries, frames
+
+
+def report(episodes):
+  """The medians, means and rates of a list of episode summaries."""
+  rotations = np.array([e['rotation_rad'] for e in episodes])
+  fingertip_rotations = np.array([e['rotation_fingertips_rad'] for e in episodes])
+  # A dropped object turns no further: its last reading stands for later marks.
+  marks = round(task_module.TIME_LIMIT / metrics.MARK_SECONDS)
+  by_time = np.median([(e['rotation_marks'] + [e['rotation_rad']] * marks)[:marks]
+                       for e in episodes], axis=0)
+  drops = [e['time_to_drop_s'] for e in episodes if e['dropped']]
+  contacts = np.sum([e['contacts'] for e in episodes], axis=0)
+  regrasps = [e['regrasps'] for e in episodes]
+  return dict(
+      episodes=len(episodes),
+      return_mean=float(np.mean([e['episode_return'] for e in episodes])),
+      rotation_rad_median=float(np.median(rotations)),
+      rotation_rad_mean=float(np.mean(rotations)),
+      rotation_fingertips_rad_median=float(np.median(fingertip_rotations)),
+      rotation_fingertips_rad_mean=float(np.mean(fingertip_rotations)),
+      rotation_rad_median_by_time={
+          f'{(i + 1) * metrics.MARK_SECONDS:g}': float(v) for i, v in enumerate(by_time)},
+      angvel_mean=float(np.mean([e['angvel_held'] for e in episodes])),
+      drop_rate=len(drops) / len(episodes),
+      time_to_drop_s_mean=float(np.mean(drops)) if drops else None,
+      contacts_histogram=(contacts / max(contacts.sum(), 1)).round(4).tolist(),
+      regrasps_median=float(np.median(regrasps)), regrasps_mean=float(np.mean(regrasps)))
