@@ -154,7 +154,7 @@ class Gait(composer.Task):
       perturbation_rate: how often (Hz) the perturbation force is redrawn.
       drop_penalty: subtracted from the reward of the step that drops the
         object. 0 is the paper's eq. 2; a positive penalty removes eq. 2's
-        incentive to end an episode early (see the README).
+        incentive to end an episode early (docs/lab.md).
       log_observables: also put the reward's inputs and the object's state in
         every observation, for logging (the policy must not read them).
       physics: `PhysicsOptions`, or a dict of some of their fields; None for

@@ -14,13 +14,13 @@ class PPOConfig:
     num_minibatches: minibatches per pass; the batch is workers * unroll_length.
       10 passes of 8 minibatches take 80 Adam steps of 512 samples per
       4,096-step batch; with 4 of 4 (16 steps) PPO moved too little per sample
-      to find the regrasp in 5 M steps (README, "The 256-256 run, shipped
+      to find the regrasp in 5 M steps (docs/lab.md, "The 256-256 run, shipped
       before it"). With the 64-64 networks these ten passes of 8 found the
       gait with 2 seeds of 3, as often as the 256-256 networks with ten passes
       of 32 (2 of 4), whose update took about a third of each iteration on 2
       cores. Of the cheaper
       updates tried, those with fewer passes (2 of 64; 5 of 16; eight of 8)
-      did not find the gait (README, "What a cheaper update costs", "Ten
+      did not find the gait (docs/lab.md, "What a cheaper update costs", "Ten
       passes of a network a quarter as wide", "Eight passes of the same
       networks" and "Seed 1 of the ten passes").
     policy_lag: updates by which the workers' policy trails the learner's. 0:
@@ -29,7 +29,7 @@ class PPOConfig:
       the parameters from before it (`agents/ppo/collection.py`), so the
       learner's time no longer stops collection; each batch is one update old
       when it is learned. It pays where the learner has cores of its own; on 2
-      cores the learner takes its core from the workers (README, "Speed").
+      cores the learner takes its core from the workers (docs/benchmarks.md).
     learning_rate: Adam's step size.
     max_grad_norm: global gradient norm clipping.
     discount: gamma.
@@ -46,7 +46,7 @@ class PPOConfig:
       results; weights, Adam and everything else stay float32), which this
       machine's CPU (AMX) runs about 3 times faster in both passes
       (`agents/ppo/layers.py`), in the learner and, so that PPO's ratio is
-      to the policy that acted, in the actors (README, "Speed"). TPUs round
+      to the policy that acted, in the actors (docs/benchmarks.md). TPUs round
       float32 matmuls so by default; CPUs without AMX run bfloat16 slower.
     finger_shared: one policy MLP for all five fingers, each finger's actions
       from its own view of the hand in its own frame (`agents/ppo/fingers.py`):
