@@ -3,7 +3,7 @@ VENV := .venv
 PYTHON := $(VENV)/bin/python
 export MUJOCO_GL ?= osmesa
 
-.PHONY: train render test benchmark grasp-report scripted-gait
+.PHONY: train render test benchmark grasp-report scripted-gait fig6
 
 $(VENV)/.installed: setup.cfg constraints.txt
 	dpkg -s libosmesa6 >/dev/null 2>&1 || \
@@ -33,3 +33,7 @@ grasp-report: $(VENV)/.installed
 
 scripted-gait: $(VENV)/.installed
 	$(PYTHON) -m dmgait.scripted_gait --task gait_sphere_z
+
+# The paper's Fig. 6 from the committed runs: runs/figures/fig6.png and fig6.json.
+fig6: $(VENV)/.installed
+	$(PYTHON) agents/figures.py fig6

@@ -59,14 +59,14 @@ def plot(csv_path, png_path, title):
                            (bottom, 'rotation_rad', 'radians turned per episode')):
     values = [float(r[key]) for r in rows]
     axis.plot(steps, values, alpha=0.3, color='tab:blue')
-    axis.plot(steps, _smooth(values), color='tab:blue')
+    axis.plot(steps, smooth(values), color='tab:blue')
     axis.set_ylabel(label)
     axis.grid(alpha=0.3)
   # Runs older than this column leave it empty.
   tips = [(x, float(r['rotation_fingertips_rad'])) for x, r in zip(steps, rows)
           if r.get('rotation_fingertips_rad') not in (None, '', 'nan')]
   if tips:
-    bottom.plot([x for x, _ in tips], _smooth([v for _, v in tips]), color='tab:green',
+    bottom.plot([x for x, _ in tips], smooth([v for _, v in tips]), color='tab:green',
                 label='... by fingertips only')
   bottom.axhline(2 * math.pi, color='tab:red', ls='--', lw=1, label='one turn')
   bottom.legend(loc='upper left')
@@ -79,7 +79,8 @@ def plot(csv_path, png_path, title):
   atomic.write_bytes(png_path, buffer.getvalue())
 
 
-def _smooth(values, window=20):
+def smooth(values, window=20):
+  """The running mean over the last `window` values."""
   out, total = [], 0.0
   for i, v in enumerate(values):
     total += v
