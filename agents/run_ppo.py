@@ -44,14 +44,6 @@ _INIT = flags.DEFINE_enum('init', 'sgs', ['sgs', 'fixed'], 'Initial states: Stab
 _OBSERVATIONS = flags.DEFINE_list('observations', ['q', 'q_d', 'c', 't_n', 'n_hat'],
                                   'Observation components the policy sees (the paper\'s ablations).')
 _SGS_SECTOR = flags.DEFINE_float('sgs_sector', 120.0, 'Width (degrees) of each finger\'s sector of the SGS annulus (the task\'s default is 40; 72 splits the whole annulus among the five fingers): sectors wider than that overlap and stagger the fingers\' rolls, so that one finger reaches its limit while the others still have range, the state in which a gait lifts it.')
-_EXPLORED_FRACTION = flags.DEFINE_float('explored_fraction', 0.0, 'Share of training episodes that start instead from states that a search of random set-point moves reached while turning the object (an exploration aid outside the paper that needs no gait; evaluation always starts from SGS).')
-_EXPLORE_EXPANSIONS = flags.DEFINE_integer('explore_expansions', 30000, 'Moves that search tries (about 5 ms each, once per object and axis; the states are cached with the SGS banks).')
-_GAIT_FRACTION = flags.DEFINE_float('gait_fraction', 0.0, 'Share of training episodes that start mid-gait, from states of the scripted gait, instead of SGS (an exploration aid outside the paper; evaluation always starts from SGS).')
-_CLONE_EPISODES = flags.DEFINE_integer('clone_episodes', 0, 'Episodes of the scripted gait whose actions the policy imitates before PPO starts (0: none; a warm start outside the paper, see agents/ppo/cloning.py).')
-_CLONE_EPOCHS = flags.DEFINE_integer('clone_epochs', 20, 'Passes of behaviour cloning over those episodes.')
-_CLONE_LEARNING_RATE = flags.DEFINE_float('clone_learning_rate', 1e-3, 'Adam step size of behaviour cloning.')
-_CLONE_ACTION_NOISE = flags.DEFINE_float('clone_action_noise', 0.1, 'Std of the noise on the scripted gait\'s actions while it is recorded.')
-_CLONE_SGS_FRACTION = flags.DEFINE_float('clone_sgs_fraction', 0.0, 'Share of those episodes that start from SGS grasps, played by the gait that follows the object (held episodes only), instead of the fixed grasp: they show how to take hold first.')
 _ACTION_SCALE = flags.DEFINE_float('action_scale', task_module.ACTION_SCALE, 'Set-point change (rad) per control step at action 1 (the task\'s default: 1 rad/s).')
 _DROP_PENALTY = flags.DEFINE_float('drop_penalty', 50.0, 'Reward lost on the step that drops the object (0: the paper\'s eq. 2 alone; see docs/lab.md).')
 _RUN_DIR = flags.DEFINE_string('run_dir', None, 'Where the run lives; default runs/<task>.')
@@ -81,8 +73,6 @@ _INITIAL_LOG_STD = flags.DEFINE_float('initial_log_std', _DEFAULTS.initial_log_s
 _NOISE_EXPONENT = flags.DEFINE_float('noise_exponent', _DEFAULTS.noise_exponent, 'Beta of the action noise\'s 1/f^beta spectrum: 0 white (PPO\'s usual), 0.5 or 1 (pink) keep each joint\'s noise going one way for longer.')
 _NOVELTY_COST = flags.DEFINE_float('novelty_cost', _DEFAULTS.novelty_cost, 'Weight of a novelty bonus (random network distillation on the policy\'s observations, unit scale) added to each step\'s reward; 0 off (outside the paper).')
 _PRIVILEGED_VALUE = flags.DEFINE_bool('privileged_value', _DEFAULTS.privileged_value, 'The value also sees the object\'s state (simulation only); the policy does not.')
-_UPDATE_OBSERVATION_STATISTICS = flags.DEFINE_bool('update_observation_statistics', _DEFAULTS.update_observation_statistics, 'PPO\'s batches keep updating the observation normaliser (turn off for an imitated policy).')
-_VALUE_WARMUP_ITERATIONS = flags.DEFINE_integer('value_warmup_iterations', _DEFAULTS.value_warmup_iterations, 'First iterations that train the value alone (for a warm-started policy).')
 
 
 def fail(message):
@@ -106,9 +96,7 @@ def flag_config():
       finger_index=_FINGER_INDEX.value,
       initial_log_std=_INITIAL_LOG_STD.value, noise_exponent=_NOISE_EXPONENT.value,
       novelty_cost=_NOVELTY_COST.value,
-      privileged_value=_PRIVILEGED_VALUE.value,
-      update_observation_statistics=_UPDATE_OBSERVATION_STATISTICS.value,
-      value_warmup_iterations=_VALUE_WARMUP_ITERATIONS.value)
+      privileged_value=_PRIVILEGED_VALUE.value)
 
 
 def main(argv):
@@ -117,17 +105,14 @@ def main(argv):
 
   # 1. The run's settings: from the flags, or from the run being resumed.
   if _RESUME.value:
-    if not (run_dir / 'config.json').is_file():
-      fail(f'cannot resume: {run_dir} has no config.json (is it a run directory?)')
+    from agents.ppo import loading  # pylint: disable=g-import-not-at-top
     try:
-      settings = json.loads((run_dir / 'config.json').read_text())
-      config = config_module.from_json(settings['ppo'])
-    except (ValueError, KeyError, TypeError) as e:
-      fail(f'cannot resume: {run_dir}/config.json is corrupt ({e})')
-    try:
-      saved = checkpoints.load_latest(run_dir / 'checkpoints')
+      settings, config, saved = loading.load_run(run_dir)
     except checkpoints.CheckpointError as e:
       fail(f'cannot resume: {e}')
+    if loading.retired_options(settings):
+      fail(f'cannot resume: the run used {", ".join(loading.retired_options(settings))}, '
+           'which this version no longer has (their code is at commit e3f6785)')
     settings['num_steps'] = _NUM_STEPS.value  # A resumed run may train longer.
   else:
     if checkpoints.list_checkpoints(run_dir / 'checkpoints'):
@@ -136,13 +121,6 @@ def main(argv):
     settings = dict(task=_TASK.value, init=_INIT.value, seed=_SEED.value,
                     drop_penalty=_DROP_PENALTY.value, action_scale=_ACTION_SCALE.value,
                     sgs_sector_deg=_SGS_SECTOR.value,
-                    gait_fraction=_GAIT_FRACTION.value,
-                    explored_fraction=_EXPLORED_FRACTION.value,
-                    explore_expansions=_EXPLORE_EXPANSIONS.value,
-                    clone=dict(episodes=_CLONE_EPISODES.value, epochs=_CLONE_EPOCHS.value,
-                               learning_rate=_CLONE_LEARNING_RATE.value,
-                               action_noise=_CLONE_ACTION_NOISE.value,
-                               sgs_fraction=_CLONE_SGS_FRACTION.value),
                     observations=list(_OBSERVATIONS.value),
                     physics=dataclasses.asdict(task_module.PHYSICS), num_steps=_NUM_STEPS.value,
                     num_workers=_NUM_WORKERS.value, ppo=dataclasses.asdict(config))
@@ -152,17 +130,12 @@ def main(argv):
   from dmgait import suite  # pylint: disable=g-import-not-at-top
   from agents.ppo import loading  # pylint: disable=g-import-not-at-top
   task_kwargs = loading.task_kwargs(settings, log_observables=config.privileged_value)
-  if settings.get('gait_fraction'):  # Training starts only.
-    task_kwargs['gait_fraction'] = settings['gait_fraction']
-  if settings.get('explored_fraction'):
-    task_kwargs.update(explored_fraction=settings['explored_fraction'],
-                       explore_expansions=settings['explore_expansions'])
   try:
     probe = suite.load('hand', settings['task'], task_kwargs=task_kwargs)
   except ValueError as e:
     fail(e)
-  # A missing bank (or search) is built once here, with a progress bar, not
-  # in every worker; the workers then load it from the cache.
+  # A missing bank is built once here, with a progress bar, not in every
+  # worker; the workers then load it from the cache.
   probe.reset()
   from agents.ppo import collection  # pylint: disable=g-import-not-at-top
   from agents.ppo import fingers  # pylint: disable=g-import-not-at-top
@@ -189,8 +162,6 @@ def main(argv):
     fail(f'--novelty_cost must be >= 0 (0 turns the bonus off), got {config.novelty_cost}')
   if config.noise_exponent < 0:
     fail(f'--noise_exponent must be >= 0 (0 white, 1 pink), got {config.noise_exponent}')
-  if not 0.0 <= settings.get('clone', {}).get('sgs_fraction', 0.0) <= 1.0:
-    fail(f'--clone_sgs_fraction must be in [0, 1], got {settings["clone"]["sgs_fraction"]}')
   try:
     collection.check_policy_lag(config.policy_lag)
   except ValueError as e:
@@ -235,26 +206,6 @@ def main(argv):
                                                     settings['seed'], i)
                      for i in range(settings['num_workers'])]
   learner = building.result()
-  if not saved and settings.get('clone', {}).get('episodes'):
-    from agents.ppo import cloning  # pylint: disable=g-import-not-at-top
-    clone = settings['clone']
-    sgs_episodes = round(clone['episodes'] * clone.get('sgs_fraction', 0.0))
-    parts = []
-    try:
-      for offset, (init, episodes) in enumerate(
-          (('fixed', clone['episodes'] - sgs_episodes), ('sgs', sgs_episodes))):
-        if episodes:
-          parts.append(cloning.scripted_gait_demonstrations(
-              settings['task'], loading.task_kwargs(
-                  settings, init, log_observables=config.privileged_value),
-              config, episodes, clone['action_noise'], settings['seed'] + offset))
-    except ValueError as e:
-      fail(f'cannot imitate the scripted gait: {e}')
-    demonstrations = [np.concatenate(arrays) for arrays in zip(*parts)]
-    loss = learner.imitate(*demonstrations, num_epochs=clone['epochs'],
-                           learning_rate=clone['learning_rate'])
-    print(f'Imitated {len(demonstrations[0]):,} steps of the scripted gait: '
-          f'mean squared action error {loss:.4f}', file=sys.stderr)
   logger = run_logs.MetricsCSV(run_dir / 'metrics.csv',
                                resume_iteration=progress['iteration'] if saved else None)
 

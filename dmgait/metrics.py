@@ -22,7 +22,7 @@ twist turns the object as far as the fingers reach without one.
 import mujoco
 import numpy as np
 
-from dmgait import initializers
+from dmgait import geometry
 from dmgait import wrappers
 
 # How often (s) the radians turned so far are noted: when in an episode the
@@ -98,7 +98,7 @@ class PhysicalMetrics(wrappers.EnvironmentWrapper):
     """Radians the object turned about k in the control step just taken."""
     previous = self._orientation
     self._orientation = self._environment.physics.data.qpos[self._quaternion].copy()
-    return initializers.turn_about(self._world_axis, previous, self._orientation)
+    return geometry.turn_about(self._world_axis, previous, self._orientation)
 
   def reset(self):
     timestep = self._environment.reset()

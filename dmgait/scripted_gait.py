@@ -15,8 +15,8 @@ from absl import app
 from absl import flags
 import numpy as np
 
+from dmgait import geometry
 from dmgait import grasp
-from dmgait import initializers
 from dmgait import inverse_kinematics
 from dmgait import metrics
 from dmgait import suite
@@ -72,7 +72,7 @@ class ScriptedGait:
     centre = np.array(grasp.GRASP_CENTRE)
     azimuth = np.array(hand.finger_azimuths, float)
     touching = task.initializer.touching_distances(
-        physics, centre, np.array([1.0, 0.0, 0.0, 0.0]), initializers.directions(azimuth))
+        physics, centre, np.array([1.0, 0.0, 0.0, 0.0]), geometry.directions(azimuth))
     pressed, lifted = (1.0 - self._press) * touching, touching + self._lift
     radius = pressed.copy()
 
@@ -83,7 +83,7 @@ class ScriptedGait:
       if self._recentre:
         held = (obj.xpos - frame_pos) @ frame_rot
         middle = held + self._recentre * (centre - held)
-      targets = middle + radius[:, None] * initializers.directions(azimuth)
+      targets = middle + radius[:, None] * geometry.directions(azimuth)
       return ik.solve(frame_pos + targets @ frame_rot.T)
 
     def drive(steps):
@@ -106,24 +106,6 @@ class ScriptedGait:
         yield from drive(6)
         radius[group] = pressed[group]
         yield from drive(5)
-
-
-def noisy_episodes(env, episodes, action_noise, rng, **gait_options):
-  """Runs `episodes` of the gait with Gaussian noise on its actions (so they also show recoveries).
-
-  Yields (timestep, action) once each noisy action is taken: the timestep the
-  gait chose at and its own action; the environment is in the state after.
-  `gait_options` are `ScriptedGait`'s.
-  """
-  gait = ScriptedGait(env, **gait_options)
-  for _ in range(episodes):
-    timestep = env.reset()
-    while not timestep.last():
-      action = gait(timestep)
-      noisy = action + rng.normal(0.0, action_noise, action.shape)
-      following = env.step(np.clip(noisy, -1.0, 1.0))
-      yield timestep, action
-      timestep = following
 
 
 def main(argv):

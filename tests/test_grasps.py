@@ -6,8 +6,8 @@ import mujoco
 import numpy as np
 import pytest
 
+from dmgait import geometry
 from dmgait import grasp_bank
-from dmgait import initializers
 from dmgait import suite
 
 
@@ -168,72 +168,13 @@ def test_fingertips_start_spread_over_their_sectors(make_env, tmp_path, sector_d
   assert 0.7 * sector_deg / 2 < spread < sector_deg / 2 + 4.0
 
 
-def test_gait_states_hold_the_object_mid_gait(make_env):
-  env = make_env('gait_sphere_z', gait_fraction=1.0)
-  env.reset()
-  gait = env.task.initializer.initializers[1]
-  bank = gait.bank
-  assert (bank['contacts'] >= 3).all()
-  assert (bank['contacts'] < 5).any(), 'no state has a fingertip lifted to go back'
-  roll = bank['qpos'][:, np.array(env.physics.bind(env.task.hand.joints).qposadr)[0::3]]
-  # Fingertips at both ends of their strokes, not only where the grasp began.
-  assert np.ptp(roll) > np.deg2rad(20)
-  for index in (0, len(bank['qpos']) // 2, len(bank['qpos']) - 1):
-    gait.restore(env.physics, index)
-    env.task.after_step(env.physics, env.random_state)
-    state = env.task.grasp_state
-    assert state.num_contacts == bank['contacts'][index] and not state.dropped
-
-
-def test_explored_states_are_held_by_fingertips_and_turned_past_the_roots(make_env):
-  env = make_env('gait_sphere_z', explored_fraction=1.0, explore_expansions=400)
-  env.reset()
-  explored = env.task.initializer.initializers[1]
-  bank = explored.bank
-  assert (bank['contacts'] >= 3).all() and (bank['turn'] >= 0).all()
-  # Four hundred random moves turn the sphere well past where SGS left it.
-  assert bank['turn'].max() > 0.5, bank['turn'].max()
-  roots = env.task.initializer.initializers[0].bank['qpos']
-  assert not any(np.isclose(roots, qpos).all(axis=1).any() for qpos in bank['qpos'])
-  for index in (0, len(bank['qpos']) - 1):
-    explored.restore(env.physics, index)
-    env.task.after_step(env.physics, env.random_state)
-    state = env.task.grasp_state
-    assert state.num_contacts >= 3 and not state.other_hand_contact and not state.dropped
-
-
 @pytest.mark.parametrize('rotation_axis, expected', [
     ((0, 0, 1), 0.1), ((0, 0, -1), -0.1), ((1, 0, 0), 0.0),
     ((1, 0, 1), 0.1 / np.sqrt(2))])
-def test_the_search_measures_the_turn_about_the_task_axis(rotation_axis, expected):
+def test_the_turn_about_the_task_axis_of_a_known_rotation(rotation_axis, expected):
   start = np.array([np.cos(0.3), 0.0, np.sin(0.3), 0.0])  # Any orientation.
   step = np.r_[np.cos(0.05), np.sin(0.05) * np.array(rotation_axis) / np.linalg.norm(rotation_axis)]
   after = np.zeros(4)
   mujoco.mju_mulQuat(after, step, start)  # 0.1 rad about rotation_axis, in the axis' frame.
-  assert initializers.turn_about(np.array([0.0, 0.0, 1.0]), start, after) == pytest.approx(
+  assert geometry.turn_about(np.array([0.0, 0.0, 1.0]), start, after) == pytest.approx(
       expected, abs=1e-9)
-
-
-def test_mixture_draws_from_each_initializer_with_its_probability(make_env):
-  env = make_env('gait_sphere_z', gait_fraction=0.5)
-  starts = []
-  for _ in range(40):
-    env.reset()
-    starts.append(env.physics.data.qpos.copy())
-  banks = [i.bank['qpos'] for i in env.task.initializer.initializers]
-  sources = []
-  for qpos in starts:
-    (source,) = [k for k, bank in enumerate(banks)
-                 if np.all(np.isclose(bank, qpos), axis=1).any()]
-    sources.append(source)
-  assert 10 <= sum(sources) <= 30, sources
-  only_sgs = make_env('gait_sphere_z')
-  only_sgs.reset()
-  assert not hasattr(only_sgs.task.initializer, 'initializers')
-
-
-def test_mixture_needs_one_probability_per_initializer_summing_to_one():
-  with pytest.raises(ValueError, match='one probability per initializer, summing to 1'):
-    initializers.Mixture([object(), object()], [0.5, 0.4])
-  with pytest.raises(ValueError, match='one probability per initializer'):
-    initializers.Mixture([object()], [0.5, 0.5])

@@ -186,59 +186,6 @@ def test_value_normalisation_learns_standardised_returns():
   assert learner.last_metrics['value_loss'] < 10.0  # Standardised targets.
 
 
-def test_imitation_fits_the_policy_mean_and_the_normaliser():
-  config = config_module.PPOConfig(hidden_sizes=(32, 32))
-  nets = networks.make_networks(2, config.hidden_sizes, config.initial_log_std)
-  learner = learning.PPOLearner(nets, config, 4, seed=0, iterator=None)
-  rng = np.random.RandomState(3)
-  observations = 5.0 + 3.0 * rng.normal(size=(2048, 4))
-  actions = 0.8 * np.tanh((observations[:, :2] - observations[:, 2:]) / 6.0)
-  before = learner.get_variables(['params'])[0]
-  loss = learner.imitate(observations, actions, num_epochs=30, learning_rate=3e-4)
-  params, statistics = learner.get_variables(['params', 'observation_statistics'])
-  np.testing.assert_allclose(statistics.mean, observations.mean(axis=0))
-  normalized = statistics.normalize(observations, config.observation_clip)
-  mean = nets.apply(params, normalized)[0].mean()
-  assert loss < 0.01 and np.mean((mean - actions) ** 2) < 0.01
-  # The untrained mean is near zero: the error was the actions' own size.
-  assert np.mean((nets.apply(before, normalized)[0].mean() - actions) ** 2) > 0.1
-  np.testing.assert_array_equal(params['~']['log_std'], before['~']['log_std'])
-
-
-def test_a_value_warmup_leaves_the_policy_alone_then_trains_it():
-  config = config_module.PPOConfig(num_minibatches=1, num_epochs=1, hidden_sizes=(32, 32),
-                                   value_warmup_iterations=1)
-  nets = networks.make_networks(3, config.hidden_sizes, config.initial_log_std)
-  learner = learning.PPOLearner(nets, config, 6, seed=0, iterator=None)
-  rng = np.random.RandomState(4)
-  policy_part = lambda params: {k: v for k, v in params.items() if not k.startswith('value')}
-  first = learner.get_variables(['params'])[0]
-  learner.learn(_batch(rng))
-  warmed = learner.get_variables(['params'])[0]
-  jax.tree.map(np.testing.assert_array_equal, policy_part(first), policy_part(warmed))
-  assert not np.allclose(first['value/~/linear_0']['w'], warmed['value/~/linear_0']['w'])
-  learner.learn(_batch(rng))
-  trained = learner.get_variables(['params'])[0]
-  assert not np.allclose(warmed['policy_head']['w'], trained['policy_head']['w'])
-  assert learner.save()['num_updates'] == 2
-
-
-@pytest.mark.parametrize('update', [True, False])
-def test_the_observation_normaliser_can_be_kept_as_it_is(update):
-  config = config_module.PPOConfig(num_minibatches=1, num_epochs=1, hidden_sizes=(32, 32),
-                                   update_observation_statistics=update)
-  nets = networks.make_networks(3, config.hidden_sizes, config.initial_log_std)
-  learner = learning.PPOLearner(nets, config, 6, seed=0, iterator=None)
-  rng = np.random.RandomState(5)
-  learner.imitate(rng.normal(size=(512, 6)), np.zeros((512, 3)), num_epochs=1,
-                  learning_rate=1e-3)
-  before = learner.get_variables(['observation_statistics'])[0]
-  learner.learn(_batch(rng))
-  after = learner.get_variables(['observation_statistics'])[0]
-  assert (after.count == before.count + 128) == update
-  assert np.array_equal(after.mean, before.mean) != update
-
-
 def test_a_warm_up_compiles_and_learns_nothing():
   config = config_module.PPOConfig(num_minibatches=2, num_epochs=2, hidden_sizes=(16, 16))
   nets = networks.make_networks(3, config.hidden_sizes, config.initial_log_std)

@@ -116,19 +116,14 @@ def test_a_run_with_a_privileged_value_and_a_finger_shared_policy_trains_and_eva
   assert 'rotation_rad_median' in json.loads(result.stdout.strip().splitlines()[-1])
 
 
-def test_a_run_with_wide_sectors_gait_explored_starts_and_an_action_scale_evaluates_as_trained(
-    tmp_path):
+def test_a_run_with_wide_sectors_and_an_action_scale_evaluates_as_trained(tmp_path):
   run_dir = tmp_path / 'run'
   result = run('run_ppo.py', '--num_steps', '512', '--num_workers', '1', '--run_dir',
-               str(run_dir), '--sgs_sector', '72', '--gait_fraction', '0.5',
-               '--explored_fraction', '0.25', '--explore_expansions', '50',
-               '--action_scale', '0.04', *TINY)
+               str(run_dir), '--sgs_sector', '72', '--action_scale', '0.04', *TINY)
   assert result.returncode == 0, result.stderr[-3000:]
   settings = json.loads((run_dir / 'config.json').read_text())
-  assert settings['sgs_sector_deg'] == 72 and settings['gait_fraction'] == 0.5
-  assert settings['explored_fraction'] == 0.25 and settings['explore_expansions'] == 50
-  # Evaluation starts from the run's SGS, never from the gait's or the search's states,
-  # with the run's action bound.
+  assert settings['sgs_sector_deg'] == 72
+  # Evaluation starts from the run's SGS, with the run's action bound and physics.
   assert loading.task_kwargs(settings) == dict(
       init='sgs', observations=tuple(settings['observations']),
       drop_penalty=settings['drop_penalty'], action_scale=0.04,
@@ -138,19 +133,17 @@ def test_a_run_with_wide_sectors_gait_explored_starts_and_an_action_scale_evalua
   assert result.returncode == 0, result.stderr[-3000:]
 
 
-def test_a_run_can_start_from_an_imitation_of_the_scripted_gait(tmp_path):
+def test_a_run_that_used_a_retired_option_evaluates_but_does_not_resume(tmp_path):
   run_dir = tmp_path / 'run'
-  result = run('run_ppo.py', '--num_steps', '512', '--num_workers', '1', '--run_dir',
-               str(run_dir), '--clone_episodes', '1', '--clone_epochs', '2', *TINY)
-  assert result.returncode == 0, result.stderr[-3000:]
-  # One 30 s episode, held by the gait to the end.
-  assert re.search(r'Imitated 60\d steps of the scripted gait', result.stderr)
-  clone = json.loads((run_dir / 'config.json').read_text())['clone']
-  assert clone == dict(episodes=1, epochs=2, learning_rate=1e-3, action_noise=0.1,
-                       sgs_fraction=0.0)
-  cube = run('run_ppo.py', '--task', 'gait_cube_z', '--num_steps', '512', '--num_workers', '1',
-             '--run_dir', str(tmp_path / 'cube'), '--clone_episodes', '1', *TINY)
-  _one_line_error(cube, 'cannot imitate the scripted gait', 'not the cube')
+  assert run('run_ppo.py', '--num_steps', '256', '--num_workers', '1', '--run_dir',
+             str(run_dir), *TINY).returncode == 0
+  settings = json.loads((run_dir / 'config.json').read_text())
+  settings.update(gait_fraction=0.5, clone=dict(episodes=0))
+  settings['ppo']['value_warmup_iterations'] = 0  # Off: no obstacle.
+  (run_dir / 'config.json').write_text(json.dumps(settings))
+  assert run('evaluate.py', '--run', str(run_dir), '--episodes', '1', '--json').returncode == 0
+  _one_line_error(run('run_ppo.py', '--resume', '--num_steps', '512', '--run_dir',
+                      str(run_dir), *TINY), 'the run used gait_fraction', 'e3f6785')
 
 
 def _one_line_error(result, *fragments):
@@ -171,8 +164,6 @@ def test_bad_input_gives_one_line_errors(tmp_path):
                   '--noise_exponent must be >= 0')
   _one_line_error(run('run_ppo.py', '--novelty_cost', '-0.1', '--run_dir', str(tmp_path / 'd')),
                   '--novelty_cost must be >= 0')
-  _one_line_error(run('run_ppo.py', '--clone_sgs_fraction', '1.5', '--run_dir',
-                      str(tmp_path / 'e')), '--clone_sgs_fraction must be in [0, 1], got 1.5')
   _one_line_error(run('run_ppo.py', '--action_scale', '0', '--run_dir', str(tmp_path / 'f')),
                   'action_scale must be > 0')
   _one_line_error(run('run_ppo.py', '--task', 'gait_sphere_x', '--finger_shared', '--run_dir',
@@ -184,7 +175,7 @@ def test_bad_input_gives_one_line_errors(tmp_path):
   _one_line_error(run('run_ppo.py', '--policy_lag', '2', '--run_dir', str(tmp_path / 'j')),
                   '--policy_lag must be 0 (collect, then learn) or 1')
   _one_line_error(run('run_ppo.py', '--resume', '--run_dir', str(tmp_path / 'missing')),
-                  'no config.json')
+                  'no run directory')
   _one_line_error(run('evaluate.py', '--run', str(tmp_path / 'missing')), 'no run directory')
   # A run whose only checkpoint is corrupt.
   run_dir = tmp_path / 'corrupt'

@@ -72,12 +72,6 @@ class PPOConfig:
     privileged_value: the value MLP also sees what only a simulation knows (the
       object's pose and velocities, the reward's inputs), as MuJoCo Playground's
       in-hand tasks give their critics; the policy's inputs are unchanged.
-    update_observation_statistics: whether PPO's batches keep updating the
-      observation normaliser; an imitated policy keeps the statistics of its
-      demonstrations, which a drifting normaliser would change under it.
-    value_warmup_iterations: the first iterations train the value alone, so
-      that a policy that starts good (imitation, `agents/ppo/cloning.py`) is
-      not pushed by the advantages of an untrained value.
   """
   unroll_length: int = 2048
   num_epochs: int = 10
@@ -103,11 +97,16 @@ class PPOConfig:
   novelty_hidden_sizes: tuple = (128, 128)
   novelty_embedding_size: int = 64
   privileged_value: bool = False
-  update_observation_statistics: bool = True
-  value_warmup_iterations: int = 0
+
+
+# Options that runs before commit 6b321f9 may record, with the values that
+# left them off; their code is at commit e3f6785 (docs/lab.md). Such a run
+# still evaluates; it resumes only if it left them off.
+RETIRED = dict(update_observation_statistics=True, value_warmup_iterations=0)
 
 
 def from_json(values):
   """The PPOConfig of a config.json's `ppo` entry (JSON turns tuples into lists)."""
+  values = {k: v for k, v in dict(values).items() if k not in RETIRED}
   tuples = {f.name for f in dataclasses.fields(PPOConfig) if isinstance(f.default, tuple)}
-  return PPOConfig(**{k: tuple(v) if k in tuples else v for k, v in dict(values).items()})
+  return PPOConfig(**{k: tuple(v) if k in tuples else v for k, v in values.items()})

@@ -65,7 +65,6 @@ class PPOLearner(core.Learner):
     self._observation_statistics = normalization.RunningStatistics.zeros(
         observation_size)
     self._return_statistics = normalization.RunningStatistics.zeros(1)
-    self._num_updates = 0
     # The novelty bonus reads what the policy reads, never privileged inputs.
     self._policy_input_size = policy_input_size or observation_size
     self._novelty = (novelty.Novelty(config, self._policy_input_size, seed)
@@ -75,8 +74,8 @@ class PPOLearner(core.Learner):
         r, e, v, config.discount, config.gae_lambda))
     self.last_metrics = {}
 
-  def loss(self, params, batch, policy_weight=1.0):
-    """The PPO loss of a minibatch, and its parts; `policy_weight` 0 trains the value alone."""
+  def loss(self, params, batch):
+    """The PPO loss of a minibatch, and its parts."""
     config = self._config
     policy, value = self._networks.apply(params, batch['observation'])
     log_prob = policy.log_prob(batch['action'])
@@ -87,7 +86,7 @@ class PPOLearner(core.Learner):
     policy_loss = rlax.clipped_surrogate_pg_loss(ratio, advantages, config.clip_epsilon)
     value_loss = 0.5 * jnp.mean((value - batch['target']) ** 2)
     entropy = jnp.mean(policy.entropy())
-    total = (policy_weight * (policy_loss - config.entropy_cost * entropy)
+    total = (policy_loss - config.entropy_cost * entropy
              + config.value_cost * value_loss)
     log_ratio = log_prob - batch['log_prob']
     return total, dict(
@@ -99,11 +98,11 @@ class PPOLearner(core.Learner):
     config = self._config
     grad = jax.grad(self.loss, has_aux=True)
 
-    def update(state, batch, policy_weight):
+    def update(state, batch):
 
       def minibatch_step(carry, minibatch):
         params, opt_state = carry
-        gradients, metrics = grad(params, minibatch, policy_weight)
+        gradients, metrics = grad(params, minibatch)
         updates, opt_state = self._optimizer.update(gradients, opt_state, params)
         return (optax.apply_updates(params, updates), opt_state), metrics
 
@@ -126,7 +125,7 @@ class PPOLearner(core.Learner):
     batch = dict(observation=zeros(size, self._observation_statistics.mean.shape[0]),
                  action=zeros(size, action_size), log_prob=zeros(size),
                  advantage=zeros(size), target=zeros(size))
-    jax.block_until_ready(self._update(self._state, batch, 1.0))
+    jax.block_until_ready(self._update(self._state, batch))
 
   def step(self):
     """Learns from the next batch of segments: [workers, time, ...] arrays."""
@@ -162,53 +161,12 @@ class PPOLearner(core.Learner):
         log_prob=flat(segments['log_prob']).astype(np.float32),
         advantage=flat(advantages).astype(np.float32),
         target=flat(target).astype(np.float32))
-    # A warm-up fits the value to the policy's returns before the policy moves.
-    warming_up = self._num_updates < config.value_warmup_iterations
-    self._state, metrics = self._update(self._state, batch, 0.0 if warming_up else 1.0)
-    self._num_updates += 1
-    if config.update_observation_statistics:
-      self._observation_statistics = self._observation_statistics.update(
-          observations.reshape(-1, observations.shape[-1]))
+    self._state, metrics = self._update(self._state, batch)
+    self._observation_statistics = self._observation_statistics.update(
+        observations.reshape(-1, observations.shape[-1]))
     self.last_metrics = dict({k: float(v) for k, v in metrics.items()}, **extra_metrics)
     if self._logger:
       self._logger.write(self.last_metrics)
-
-  def imitate(self, observations, actions, num_epochs, learning_rate, batch_size=256):
-    """Behaviour cloning: fits the policy's mean to `actions` by least squares.
-
-    The observation normaliser starts from `observations`; the value, the log
-    std and PPO's optimiser are left as they are. Returns the last epoch's loss.
-    """
-    config = self._config
-    self._observation_statistics = self._observation_statistics.update(observations)
-    inputs = self._observation_statistics.normalize(
-        observations, config.observation_clip).astype(np.float32)
-    targets = np.clip(actions, -1.0, 1.0).astype(np.float32)
-    optimizer = optax.adam(learning_rate)
-
-    def loss(params, x, y):
-      policy, _ = self._networks.apply(params, x)
-      return jnp.mean((policy.mean() - y) ** 2)
-
-    @jax.jit
-    def update(params, opt_state, x, y):
-      value, gradients = jax.value_and_grad(loss)(params, x, y)
-      updates, opt_state = optimizer.update(gradients, opt_state, params)
-      return optax.apply_updates(params, updates), opt_state, value
-
-    params, key = self._state.params, self._state.key
-    opt_state = optimizer.init(params)
-    losses = []
-    for _ in range(num_epochs):
-      key, order_key = jax.random.split(key)
-      order = np.asarray(jax.random.permutation(order_key, len(inputs)))
-      losses = []
-      for start in range(0, len(order) - batch_size + 1, batch_size):
-        index = order[start:start + batch_size]
-        params, opt_state, value = update(params, opt_state, inputs[index], targets[index])
-        losses.append(float(value))
-    self._state = TrainingState(params, self._state.opt_state, key)
-    return float(np.mean(losses))
 
   def get_variables(self, names):
     variables = dict(
@@ -223,7 +181,6 @@ class PPOLearner(core.Learner):
     return dict(state=jax.device_get(self._state),
                 observation_statistics=tuple(self._observation_statistics),
                 return_statistics=tuple(self._return_statistics),
-                num_updates=self._num_updates,
                 novelty=self._novelty.save() if self._novelty else None)
 
   def restore(self, saved):
@@ -231,6 +188,5 @@ class PPOLearner(core.Learner):
     self._observation_statistics = normalization.RunningStatistics(
         *saved['observation_statistics'])
     self._return_statistics = normalization.RunningStatistics(*saved['return_statistics'])
-    self._num_updates = saved.get('num_updates', 0)  # Older runs had no warm-up.
     if self._novelty:
       self._novelty.restore(saved['novelty'])

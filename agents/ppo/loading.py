@@ -40,6 +40,20 @@ def task_kwargs(settings, init=None, **overrides):
   return dict(kwargs, **overrides)
 
 
+# Run settings that runs before commit 6b321f9 may record, with the values
+# that left them off (the code of those options is at commit e3f6785).
+_RETIRED_SETTINGS = dict(gait_fraction=0.0, explored_fraction=0.0)
+
+
+def retired_options(settings):
+  """The retired options a run's settings turned on (it cannot be resumed)."""
+  used = [k for k, off in _RETIRED_SETTINGS.items() if settings.get(k, off) != off]
+  used += [k for k, off in config_module.RETIRED.items() if settings['ppo'].get(k, off) != off]
+  if settings.get('clone', {}).get('episodes'):
+    used.append('clone_episodes')
+  return used
+
+
 def load_run(run_dir, checkpoint=None):
   """Returns (settings, PPOConfig, saved state) of a run, or raises CheckpointError."""
   run_dir = pathlib.Path(run_dir)

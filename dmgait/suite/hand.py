@@ -20,15 +20,13 @@ NOISE_KEYS = ('q', 'q_d', 'c', 't_n')
 _SGS_OPTIONS = ('bank_size', 'cache_dir', 'settle_time', 'sector')
 TASK_OPTIONS = ('init', 'observations', 'noise', 'perturbation_force',
                 'perturbation_rate', 'drop_penalty', 'action_scale',
-                'log_observables', 'random', 'gait_fraction', 'explored_fraction',
-                'explore_expansions', 'physics') + _SGS_OPTIONS
+                'log_observables', 'random', 'physics') + _SGS_OPTIONS
 
 
 def gait(shape, axis, init='sgs', observations=tuple(task_module.OBSERVATION_COMPONENTS),
          noise=None, perturbation_force=0.0, perturbation_rate=10.0,
          drop_penalty=0.0, action_scale=task_module.ACTION_SCALE,
-         log_observables=False, random=None, gait_fraction=0.0,
-         explored_fraction=0.0, explore_expansions=30000, physics=None,
+         log_observables=False, random=None, physics=None,
          environment_kwargs=None, **sgs_options):
   """Builds the environment that turns `shape` about `axis` (any unit 3-vector).
 
@@ -48,14 +46,6 @@ def gait(shape, axis, init='sgs', observations=tuple(task_module.OBSERVATION_COM
     log_observables: add the reward's inputs and the object's state to the
       observation, for logging.
     random: seed or `np.random.RandomState` of every episode's random choices.
-    gait_fraction: with SGS, the share of episodes that start instead from a
-      state along the scripted gait (`initializers.GaitStates`), an exploration
-      aid outside the paper; round objects about z only.
-    explored_fraction: with SGS, the share of episodes that start instead from
-      a state that a search of random set-point moves reached while turning the
-      object (`initializers.ExploredGrasps`), an exploration aid outside the
-      paper that needs no model of a gait.
-    explore_expansions: how many moves that search tries (about 5 ms each).
     physics: the step and solver settings, `task.PhysicsOptions` or a dict of
       some of their fields; None for the default, `task.PHYSICS`.
     environment_kwargs: keyword arguments of `composer.Environment`.
@@ -86,28 +76,8 @@ def gait(shape, axis, init='sgs', observations=tuple(task_module.OBSERVATION_COM
       contact_position_noise=noise.get('c', 0.0),
       contact_force_noise=noise.get('t_n', 0.0))
   obj = objects.Object(shape)
-  for name, fraction in (('gait_fraction', gait_fraction),
-                         ('explored_fraction', explored_fraction)):
-    if not 0.0 <= fraction <= 1.0 or (fraction and init != 'sgs'):
-      raise ValueError(f'{name} must be in [0, 1], with init=sgs; got '
-                       f'{fraction} with init={init!r}.')
-  if gait_fraction + explored_fraction > 1.0:
-    raise ValueError(f'gait_fraction + explored_fraction must be at most 1; got '
-                     f'{gait_fraction} + {explored_fraction}.')
   if init == 'sgs':
-    sampler = initializers.StableGraspSampler(hand, obj, axis, **sgs_options)
-    extra = []
-    if gait_fraction:
-      extra.append((initializers.GaitStates(hand, obj, axis), gait_fraction))
-    if explored_fraction:
-      extra.append((initializers.ExploredGrasps(
-          sampler, expansions=explore_expansions, action_scale=action_scale),
-                    explored_fraction))
-    initializer = sampler
-    if extra:
-      initializer = initializers.Mixture(
-          [sampler] + [e for e, _ in extra],
-          [max(0.0, 1.0 - sum(f for _, f in extra))] + [f for _, f in extra])
+    initializer = initializers.StableGraspSampler(hand, obj, axis, **sgs_options)
   else:
     initializer = initializers.FixedGrasp(hand, obj, axis, **sgs_options)
   task = task_module.Gait(
