@@ -2,13 +2,16 @@
 
 Composer steps the physics one timestep at a time, so that substep hooks and
 per-substep observation updates can run between them. dmgait tasks use
-neither, so the 25 physics steps of a control step go to MuJoCo in two calls:
-24 with sensors off, then the last one with sensors on. MuJoCo evaluates
-sensors at the start of a step, so the touch, contact and object readings
-describe the state one physics step (2 ms) before the control step ends, as
-acceleration-stage sensors do after dm_control's own `Physics.step`; joint
-positions, set-points and the rest of `physics.data` describe the end. The
-Python cost per control step is paid once (`python -m dmgait.benchmark`).
+neither, so the physics steps of a control step (5 of 10 ms by default) go to
+MuJoCo in two calls: all but the last with sensors off, then the last one with
+sensors on. MuJoCo evaluates sensors at the start of a step, so the touch,
+contact and object readings describe the state one physics step (10 ms) before
+the control step ends, as acceleration-stage sensors do after dm_control's own
+`Physics.step`; joint positions, set-points and the rest of `physics.data`
+describe the end. The Python cost per control step is paid once, and MuJoCo's
+warning counters are read directly instead of through dm_control's
+`check_invalid_state`, which it calls only when they changed
+(`python -m dmgait.benchmark`).
 
 Composer's observation updater keeps a buffer and an update schedule per
 observable, for delayed, aggregated or multi-step observations. When every
