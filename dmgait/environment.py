@@ -1,17 +1,21 @@
-"""A composer Environment that runs a control step's physics in two `mj_step` calls.
+"""A composer Environment that runs a control step's physics in three MuJoCo calls.
 
 Composer steps the physics one timestep at a time, so that substep hooks and
 per-substep observation updates can run between them. dmgait tasks use
 neither, so the physics steps of a control step (5 of 10 ms by default) go to
-MuJoCo in two calls: all but the last with sensors off, then the last one with
-sensors on. MuJoCo evaluates sensors at the start of a step, so the touch,
-contact and object readings describe the state one physics step (10 ms) before
-the control step ends, as acceleration-stage sensors do after dm_control's own
-`Physics.step`; joint positions, set-points and the rest of `physics.data`
-describe the end. The Python cost per control step is paid once, and MuJoCo's
-warning counters are read directly instead of through dm_control's
-`check_invalid_state`, which it calls only when they changed
-(`python -m dmgait.benchmark`).
+MuJoCo at once, as dm_control's own `Physics.step` orders them: `mj_step2`
+finishes the first step from the position and velocity stages computed at
+the end of the last control step, `mj_step` runs the rest with sensors off,
+and one `mj_forward` evaluates the sensors at the new state. (The reset's
+forward runs with actuation off, so the first step of an episode is a whole
+`mj_step`.) So
+every reading (touch, contacts, the object's velocity, the joints) describes
+the end of the control step, as the policy and reward assume; the trajectory
+is that of plain `mj_step` calls, bit for bit. Like dm_control's step, it
+needs `physics.forward()` after state is set by hand between steps. The
+Python cost per control step is paid once, and MuJoCo's warning counters are
+read directly instead of through dm_control's `check_invalid_state`, which it
+calls only when they changed (`python -m dmgait.benchmark`).
 
 Composer's observation updater keeps a buffer and an update schedule per
 observable, for delayed, aggregated or multi-step observations. When every
@@ -88,6 +92,10 @@ class Environment(composer.Environment):
     self._options = self._model.opt
     self._warnings = self._data.warning.number  # A live view of MuJoCo's counters.
 
+  def reset(self):
+    self._stages_current = False
+    return super().reset()
+
   def close(self):
     self._model = self._data = self._options = self._warnings = None
     super().close()
@@ -101,13 +109,16 @@ class Environment(composer.Environment):
   def _substep(self, action):
     model, data, options = self._model, self._data, self._options
     before = self._warnings.tolist()
-    if self._physics_steps_per_control_step > 1:
-      options.disableflags |= _SENSORS_OFF
-      try:
+    options.disableflags |= _SENSORS_OFF
+    try:
+      # The end-of-step forward left the position and velocity stages current.
+      (mujoco.mj_step2 if self._stages_current else mujoco.mj_step)(model, data)
+      if self._physics_steps_per_control_step > 1:
         mujoco.mj_step(model, data, self._physics_steps_per_control_step - 1)
-      finally:
-        options.disableflags &= ~_SENSORS_OFF
-    mujoco.mj_step(model, data)
+    finally:
+      options.disableflags &= ~_SENSORS_OFF
+    mujoco.mj_forward(model, data)
+    self._stages_current = True
     after = self._warnings.tolist()
     if after != before:
       # A divergence (or another MuJoCo warning): replay the counts under

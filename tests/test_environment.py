@@ -1,4 +1,4 @@
-"""The batched control step: the same physics as 25 `mj_step` calls, sensors read at the last."""
+"""The batched control step: the same physics as its `mj_step` calls, sensors read at its end."""
 
 import os
 import subprocess
@@ -22,7 +22,7 @@ def _raw_copy(env):
 
 
 @pytest.mark.parametrize('task_name', ['gait_sphere_z', 'gait_cube_x'])
-def test_a_control_step_is_the_physics_of_25_mj_steps(make_env, task_name):
+def test_a_control_step_is_the_physics_of_its_mj_steps(make_env, task_name):
   env = make_env(task_name)
   env.reset()
   rng = np.random.RandomState(0)
@@ -32,11 +32,11 @@ def test_a_control_step_is_the_physics_of_25_mj_steps(make_env, task_name):
     scratch.ctrl[:] = env.physics.data.ctrl
     for _ in range(SUBSTEPS):
       mujoco.mj_step(model, scratch)
-    np.testing.assert_allclose(env.physics.data.qpos, scratch.qpos, rtol=0, atol=1e-12)
-    np.testing.assert_allclose(env.physics.data.qvel, scratch.qvel, rtol=0, atol=1e-12)
+    np.testing.assert_array_equal(env.physics.data.qpos, scratch.qpos)
+    np.testing.assert_array_equal(env.physics.data.qvel, scratch.qvel)
 
 
-def test_sensors_describe_the_start_of_the_last_physics_step(make_env):
+def test_sensors_describe_the_end_of_the_control_step(make_env):
   env = make_env('gait_sphere_z')
   env.reset()
   env.step(np.zeros(15))
@@ -44,9 +44,10 @@ def test_sensors_describe_the_start_of_the_last_physics_step(make_env):
   action = np.full(15, 0.5)
   timestep = env.step(action)
   scratch.ctrl[:] = env.physics.data.ctrl
-  for _ in range(SUBSTEPS - 1):
+  for _ in range(SUBSTEPS):
     mujoco.mj_step(model, scratch)
   mujoco.mj_forward(model, scratch)
+  np.testing.assert_array_equal(env.physics.data.sensordata, scratch.sensordata)
   sensor = model.sensor('object_angular_velocity')
   np.testing.assert_allclose(
       env.task.grasp_state.angular_velocity,

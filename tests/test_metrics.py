@@ -47,7 +47,7 @@ def test_a_freely_spinning_object_turns_rate_times_time(make_env, rate):
 
 def test_the_turn_is_counted_from_orientations_when_the_spin_changes_within_a_step(make_env):
   # The spin decays by 28 % within each 50 ms control step, so w sampled once
-  # a step (one physics step before its end) misses part of every step's turn.
+  # a step misses part of every step's turn.
   tau, rate = 0.15, 2.0
   env = _spinning(make_env, rate, damping_time=tau)
   steps = 20  # 1 s.
