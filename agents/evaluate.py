@@ -24,6 +24,7 @@ from absl import app  # pylint: disable=g-import-not-at-top
 from absl import flags
 import numpy as np
 
+from agents import cli
 from agents.ppo import checkpoints
 from agents.ppo import evaluation
 from agents.ppo import loading
@@ -43,10 +44,6 @@ _VIDEO = flags.DEFINE_string('video', None, 'Write the first episode as an mp4 h
 _VIDEO_SECONDS = flags.DEFINE_float('video_seconds', 15.0, 'Longest video, in simulated seconds.')
 
 
-def fail(message):
-  print(f'error: {message}', file=sys.stderr)
-  sys.exit(2)
-
 
 def parse_noise(items):
   noise = {}
@@ -55,20 +52,20 @@ def parse_noise(items):
     try:
       noise[key] = float(value)
     except ValueError:
-      fail(f'--noise takes key=value pairs such as q=0.05, got {item!r}')
+      cli.fail(f'--noise takes key=value pairs such as q=0.05, got {item!r}')
     if not sep:
-      fail(f'--noise takes key=value pairs such as q=0.05, got {item!r}')
+      cli.fail(f'--noise takes key=value pairs such as q=0.05, got {item!r}')
   return noise
 
 
 def main(argv):
   del argv  # Unused.
   if not _RUN.value:
-    fail('--run is required: a run directory written by agents/run_ppo.py')
+    cli.fail('--run is required: a run directory written by agents/run_ppo.py')
   try:
     settings, config, saved = loading.load_run(_RUN.value, _CHECKPOINT.value)
   except checkpoints.CheckpointError as e:
-    fail(e)
+    cli.fail(e)
   from dmgait import metrics  # pylint: disable=g-import-not-at-top
   from dmgait import suite  # pylint: disable=g-import-not-at-top
   from agents.ppo import collection  # pylint: disable=g-import-not-at-top
@@ -82,7 +79,7 @@ def main(argv):
   try:
     env = metrics.PhysicalMetrics(suite.load('hand', task, task_kwargs=task_kwargs))
   except ValueError as e:
-    fail(e)
+    cli.fail(e)
   keys = collection.observation_keys(env)
   actor = loading.greedy_actor(config, saved, keys, env.action_spec().shape[0])
 

@@ -24,6 +24,7 @@ sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent.parent))
 from absl import app  # pylint: disable=g-import-not-at-top
 from absl import flags
 
+from agents import cli
 from agents.ppo import run_logs
 from dmgait import atomic
 from dmgait import objects
@@ -33,10 +34,6 @@ _OUT = flags.DEFINE_string('out', 'runs/figures', 'Where the figure and its numb
 _AXES = (('z', 'finger-gaiting about z'), ('x', 'finger-pivoting about x'))
 _INITS = (('', 'SGS', '-'), ('_fixed', 'fixed', '--'))
 
-
-def fail(message):
-  print(f'error: {message}', file=sys.stderr)
-  sys.exit(2)
 
 
 def curve(rows, key):
@@ -81,7 +78,7 @@ def fig6(runs, out):
             panel.plot(*curve(rows, key), style, color=colours[shape],
                        label=f'{shape} ({label})')
         except (KeyError, ValueError) as e:
-          fail(f'{path} is not a metrics.csv of run_ppo.py ({e})')
+          cli.fail(f'{path} is not a metrics.csv of run_ppo.py ({e})')
     top.set_title(title)
     top.set_ylabel('episode return')
     bottom.set_ylabel('radians turned per episode')
@@ -94,7 +91,7 @@ def fig6(runs, out):
       if any(not line.get_label().startswith('_') for line in panel.lines):
         panel.legend(fontsize=8, loc='upper left')
   if not numbers:
-    fail(f'no axis-policy runs in {runs}: expected runs/gait_<object>_<z|x>[_fixed]/metrics.csv')
+    cli.fail(f'no axis-policy runs in {runs}: expected runs/gait_<object>_<z|x>[_fixed]/metrics.csv')
   figure.tight_layout()
   buffer = io.BytesIO()
   figure.savefig(buffer, format='png', dpi=100)
@@ -107,7 +104,7 @@ def fig6(runs, out):
 
 def main(argv):
   if len(argv) != 2 or argv[1] not in ('fig6',):
-    fail('usage: python agents/figures.py fig6')
+    cli.fail('usage: python agents/figures.py fig6')
   numbers = fig6(_RUNS.value, _OUT.value)
   print(f'{"run":28s} {"steps":>10s} {"click at":>10s} {"return":>8s} {"rad":>6s}')
   for name, n in numbers.items():

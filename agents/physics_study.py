@@ -31,6 +31,7 @@ from absl import app  # pylint: disable=g-import-not-at-top
 from absl import flags
 import numpy as np
 
+from agents import cli
 from agents.ppo import checkpoints
 from agents.ppo import collection
 from agents.ppo import evaluation
@@ -60,10 +61,6 @@ _ROUNDS = flags.DEFINE_integer('rounds', 3, 'Rounds of speed measurements over a
 _OUT = flags.DEFINE_string('out', None, 'Also write the results here as JSON.')
 _PRESS_FORCES = (0.5, 1.0, 2.0)  # N, on fingertip 0 along the palm's normal.
 
-
-def fail(message):
-  print(f'error: {message}', file=sys.stderr)
-  sys.exit(2)
 
 
 def speed(options, seed):
@@ -141,7 +138,7 @@ def main(argv):
     settings_list = [task_module.parse_physics(text) for text in _SETTINGS.value]
     run_settings, config, saved = loading.load_run(_RUN.value)
   except (ValueError, checkpoints.CheckpointError) as e:
-    fail(e)
+    cli.fail(e)
   names = [','.join(f'{k}={v}' for k, v in s.items()) or 'default' for s in settings_list]
   speeds = {name: [] for name in names}
   for round_ in range(_ROUNDS.value):  # Every setting in each round: the machine drifts.

@@ -81,5 +81,5 @@ def test_a_resumed_lagged_collection_starts_from_the_pending_variables(workers):
 
 
 def test_policy_lags_other_than_0_and_1_are_refused():
-  with pytest.raises(ValueError, match='--policy_lag must be 0 .* or 1 .* got 2'):
-    collection.Batches([], dict, 0, 2)
+  with pytest.raises(ValueError, match='policy_lag must be 0 .* or 1 .* got 2'):
+    config_module.PPOConfig(policy_lag=2)

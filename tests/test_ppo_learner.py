@@ -5,10 +5,8 @@ import numpy as np
 import pytest
 import rlax
 
-from agents.ppo import acting
 from agents.ppo import config as config_module
 from agents.ppo import learning
-from agents.ppo import loading
 from agents.ppo import networks
 from agents.ppo import normalization
 from agents.ppo import numpy_policy
@@ -79,12 +77,9 @@ def _batch(rng, workers=2, steps=64, observation_size=6, action_size=3):
       end=np.tile(np.arange(steps) % 16 == 15, (workers, 1)))
 
 
-@pytest.mark.parametrize('bfloat16', [False, True])
-def test_one_update_lowers_the_loss_on_a_fixed_batch(bfloat16):
-  config = config_module.PPOConfig(num_minibatches=1, num_epochs=1, hidden_sizes=(32, 32),
-                                   bfloat16_matmuls=bfloat16)
-  nets = networks.make_networks(3, config.hidden_sizes, config.initial_log_std,
-                                bfloat16=bfloat16)
+def test_one_update_lowers_the_loss_on_a_fixed_batch():
+  config = config_module.PPOConfig(num_minibatches=1, num_epochs=1, hidden_sizes=(32, 32))
+  nets = networks.make_networks(3, config.hidden_sizes, config.initial_log_std)
   learner = learning.PPOLearner(nets, config, 6, seed=0, iterator=None)
   rng = np.random.RandomState(2)
   segments = _batch(rng)
@@ -109,18 +104,12 @@ def test_one_update_lowers_the_loss_on_a_fixed_batch(bfloat16):
   assert after < before
 
 
-@pytest.mark.parametrize('bfloat16', [False, True])
-def test_numpy_policy_matches_the_haiku_networks(bfloat16):
-  nets = networks.make_networks(15, (64, 64), -1.0, bfloat16=bfloat16)
+def test_numpy_policy_matches_the_haiku_networks():
+  nets = networks.make_networks(15, (64, 64), -1.0)
   params = nets.init(jax.random.PRNGKey(3), np.zeros(20))
   params = jax.tree.map(lambda p: p + 0.1 * np.random.RandomState(4).normal(size=p.shape),
                         params)  # Move the head away from its near-zero start.
-  fast = numpy_policy.NumpyPolicy(params, bfloat16=bfloat16)
-  if bfloat16:  # The rounding is what the actors must share with the learner.
-    unrounded = numpy_policy.NumpyPolicy(params)
-    observation = np.random.RandomState(0).normal(size=20)
-    error = np.abs(unrounded.mean(observation) - nets.apply(params, observation)[0].loc).max()
-    assert error > 1e-3
+  fast = numpy_policy.NumpyPolicy(params)
   for seed in range(3):
     observation = np.random.RandomState(seed).normal(size=20)
     policy, value = nets.apply(params, observation)
@@ -129,28 +118,6 @@ def test_numpy_policy_matches_the_haiku_networks(bfloat16):
     action = np.asarray(policy.loc) + 0.3
     assert fast.log_prob(action, fast.mean(observation)) == pytest.approx(
         float(policy.log_prob(action)), rel=1e-4)
-
-
-def test_a_bfloat16_actor_acts_with_the_learners_rounded_policy():
-  # Then the behaviour log-probs are the learner's own, and PPO's ratio starts at 1.
-  config = config_module.PPOConfig(hidden_sizes=(64, 64), bfloat16_matmuls=True)
-  nets = networks.make_networks(15, config.hidden_sizes, config.initial_log_std, bfloat16=True)
-  params = nets.init(jax.random.PRNGKey(3), np.zeros(20))
-  params = jax.tree.map(lambda p: p + 0.1 * np.random.RandomState(4).normal(size=p.shape),
-                        params)
-  source = {'params': params, 'return_statistics': None,
-            'observation_statistics': normalization.RunningStatistics.zeros(20)}
-  actor = acting.PPOActor(config, ['o'], 15, loading._Saved(source), seed=0)  # pylint: disable=protected-access
-  actor.update()
-  observation = np.random.RandomState(5).normal(size=20)
-  policy, _ = nets.apply(params, observation)
-  action = np.asarray(policy.loc) + 0.05
-  mean = actor._policy.mean(observation)  # pylint: disable=protected-access
-  behaviour = actor._policy.log_prob(action, mean)  # pylint: disable=protected-access
-  matched = abs(behaviour - float(policy.log_prob(action)))
-  float64 = numpy_policy.NumpyPolicy(params)
-  unrounded = abs(float64.log_prob(action, float64.mean(observation)) - behaviour)
-  assert matched < 1e-4 and unrounded > 1e-3
 
 
 def test_a_privileged_value_sees_what_the_policy_does_not():

@@ -53,36 +53,19 @@ def test_smoke_run_writes_metrics_checkpoints_and_plot(tmp_path, workers, init, 
   assert settings['physics'] == dataclasses.asdict(task_module.PHYSICS)
 
 
-@pytest.mark.parametrize('exploration', [
-    [], ['--noise_exponent', '1', '--novelty_cost', '0.1'],  # Pink noise, a novelty bonus.
-    # The checkpoint holds the variables of the batch under way; config.json the matmuls.
-    ['--policy_lag', '1', '--bfloat16_matmuls']])
-def test_resume_reproduces_the_uninterrupted_run(tmp_path, exploration):
+# With a policy lag the checkpoint holds the variables of the batch under way.
+@pytest.mark.parametrize('policy_lag', ['0', '1'])
+def test_resume_reproduces_the_uninterrupted_run(tmp_path, policy_lag):
   whole, split = tmp_path / 'whole', tmp_path / 'split'
-  args = ['--num_workers', '2', *exploration, *TINY]
+  args = ['--num_workers', '2', '--policy_lag', policy_lag, *TINY]
   assert run('run_ppo.py', '--num_steps', '2560', '--run_dir', str(whole), *args).returncode == 0
   assert run('run_ppo.py', '--num_steps', '1536', '--run_dir', str(split), *args).returncode == 0
   resumed = run('run_ppo.py', '--num_steps', '2560', '--run_dir', str(split), '--resume', *args)
   assert resumed.returncode == 0, resumed.stderr[-3000:]
   assert len(rows(split)) == len(rows(whole)) == 5
   for a, b in zip(rows(whole), rows(split)):
-    for column in ('env_steps', 'episode_return', 'loss', 'policy_loss', 'value_loss', 'approx_kl',
-                   'novelty_bonus'):
+    for column in ('env_steps', 'episode_return', 'loss', 'policy_loss', 'value_loss', 'approx_kl'):
       assert a[column] == b[column], (column, a['iteration'])
-
-
-def test_a_run_with_bfloat16_matmuls_records_them_and_differs_by_rounding(tmp_path):
-  first = {}
-  for name, flag in (('float32', '--nobfloat16_matmuls'), ('bfloat16', '--bfloat16_matmuls')):
-    result = run('run_ppo.py', '--num_steps', '256', '--num_workers', '1', flag,
-                 '--run_dir', str(tmp_path / name), *TINY)
-    assert result.returncode == 0, result.stderr[-3000:]
-    settings = json.loads((tmp_path / name / 'config.json').read_text())
-    assert settings['ppo']['bfloat16_matmuls'] == (name == 'bfloat16')
-    first[name] = rows(tmp_path / name)[0]
-  # The actors round too, so even the first batch differs, by a little.
-  for column in ('episode_return', 'value_loss'):
-    assert first['float32'][column] != first['bfloat16'][column]
 
 
 def test_evaluate_prints_physical_metrics_as_json(tmp_path):
@@ -160,20 +143,16 @@ def test_bad_input_gives_one_line_errors(tmp_path):
                   "Unknown task 'gait_cup_z'")
   _one_line_error(run('run_ppo.py', '--observations', 'q,speed', '--run_dir', str(tmp_path / 'b')),
                   "['speed']")
-  _one_line_error(run('run_ppo.py', '--noise_exponent', '-1', '--run_dir', str(tmp_path / 'c')),
-                  '--noise_exponent must be >= 0')
-  _one_line_error(run('run_ppo.py', '--novelty_cost', '-0.1', '--run_dir', str(tmp_path / 'd')),
-                  '--novelty_cost must be >= 0')
   _one_line_error(run('run_ppo.py', '--action_scale', '0', '--run_dir', str(tmp_path / 'f')),
                   'action_scale must be > 0')
   _one_line_error(run('run_ppo.py', '--task', 'gait_sphere_x', '--finger_shared', '--run_dir',
                       str(tmp_path / 'g')), '--finger_shared needs a z-axis task')
   _one_line_error(run('run_ppo.py', '--finger_index', '--nofinger_shared', '--run_dir',
-                      str(tmp_path / 'h')), '--finger_index needs the finger-shared policy')
+                      str(tmp_path / 'h')), 'finger_index needs the finger-shared policy')
   _one_line_error(run('run_ppo.py', '--task', 'gait_sphere_y', '--finger_index', '--run_dir',
-                      str(tmp_path / 'i')), '--finger_index needs the finger-shared policy')
+                      str(tmp_path / 'i')), 'finger_index needs the finger-shared policy')
   _one_line_error(run('run_ppo.py', '--policy_lag', '2', '--run_dir', str(tmp_path / 'j')),
-                  '--policy_lag must be 0 (collect, then learn) or 1')
+                  'policy_lag must be 0 (collect, then learn) or 1')
   _one_line_error(run('run_ppo.py', '--resume', '--run_dir', str(tmp_path / 'missing')),
                   'no run directory')
   _one_line_error(run('evaluate.py', '--run', str(tmp_path / 'missing')), 'no run directory')
@@ -191,16 +170,13 @@ def test_bad_input_gives_one_line_errors(tmp_path):
                   'already holds a run')
 
 
-@pytest.mark.parametrize('policy_lag,bfloat16,task,rounds', [(0, False, 'gait_sphere_z', 2),
-                                                            (1, False, 'gait_cylinder_x', 1),
-                                                            (0, True, 'gait_sphere_z', 1)])
-def test_the_throughput_benchmark_reports_both_settings_and_their_ratio(policy_lag, bfloat16,
-                                                                       task, rounds):
+@pytest.mark.parametrize('policy_lag,task,rounds', [(0, 'gait_sphere_z', 2),
+                                                   (1, 'gait_cylinder_x', 1)])
+def test_the_throughput_benchmark_reports_both_settings_and_their_ratio(policy_lag, task, rounds):
   result = run('benchmark_throughput.py', '--task', task, '--iterations', '1',
                '--rounds', str(rounds),
                '--unroll_length', '128', '--num_epochs', '2', '--num_minibatches', '2',
-               '--hidden_sizes', '32,32', '--policy_lag', str(policy_lag),
-               '--bfloat16_matmuls' if bfloat16 else '--nobfloat16_matmuls')
+               '--hidden_sizes', '32,32', '--policy_lag', str(policy_lag))
   assert result.returncode == 0, result.stderr[-3000:]
   out = result.stdout
   # The policy run_ppo.py would train on the task: finger-shared about z only.
@@ -208,7 +184,7 @@ def test_the_throughput_benchmark_reports_both_settings_and_their_ratio(policy_l
   setting = (f'{task}, {os.cpu_count()} CPUs, {rounds} rounds of 1 iterations of 128 steps '
              f'per worker, '
              f'{policy}, 32-32 wide, 2 passes of 2 minibatches, policy lag {policy_lag}')
-  assert setting + (', bfloat16 matmuls:' if bfloat16 else ':') in out
+  assert setting + ':' in out
   rates = [float(m) for m in re.findall(r'(\d+) env steps/s, learner', out)]
   shares = [float(m) for m in re.findall(r'learner ([\d.]+)% of wall time', out)]
   assert len(rates) == 2 and all(r > 0 for r in rates)
@@ -228,10 +204,9 @@ def test_the_throughput_benchmark_reports_both_settings_and_their_ratio(policy_l
 
 
 def test_the_benchmark_refuses_bad_input_with_one_line_errors():
-  result = run('benchmark_throughput.py', '--unroll_length', '100', '--num_minibatches', '32')
-  assert result.returncode != 0
-  assert result.stderr.strip().splitlines()[-1] == (
-      'error: --unroll_length (100) must divide into --num_minibatches (32) minibatches')
+  _one_line_error(run('benchmark_throughput.py', '--unroll_length', '100',
+                      '--num_minibatches', '32'),
+                  'workers x unroll_length (100) must divide into 32 minibatches')
   _one_line_error(run('benchmark_throughput.py', '--task', 'gait_cup_z'),
                   "Unknown task 'gait_cup_z'")
   _one_line_error(run('benchmark_throughput.py', '--task', 'gait_sphere_y', '--finger_shared'),

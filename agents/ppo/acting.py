@@ -12,10 +12,19 @@ import numpy as np
 
 from agents.ppo import fingers
 from agents.ppo import numpy_policy
-from agents.ppo import noise
 
 # What an actor takes from its variable source (the learner) at every update.
 VARIABLE_NAMES = ('params', 'observation_statistics', 'return_statistics')
+
+
+class HeldVariables(core.VariableSource):
+  """Variables held in a dict, for an actor away from the learner: a worker, a checkpoint."""
+
+  def __init__(self, values=None):
+    self.values = values or {}
+
+  def get_variables(self, names):
+    return [self.values[name] for name in names]
 
 
 def flatten(observation, keys, finger_shared=False):
@@ -32,17 +41,11 @@ def flatten(observation, keys, finger_shared=False):
 
 
 class PPOActor(core.Actor):
-  """Samples from the Gaussian policy with seeded numpy noise.
-
-  With `config.noise_exponent` > 0 the noise is colored (`agents/ppo/noise.py`):
-  each episode draws its sequences, `noise_length` steps long, at its start.
-  """
+  """Samples from the Gaussian policy with seeded numpy noise."""
 
   def __init__(self, config, observation_keys, action_size, variable_source, seed,
-               deterministic=False, noise_length=600):
+               deterministic=False):
     self._config = config
-    self._noise_length = noise_length
-    self._noise = None
     self._keys = tuple(observation_keys)
     self._action_size = action_size
     self._source = variable_source
@@ -73,7 +76,8 @@ class PPOActor(core.Actor):
     mean = self._policy.mean(normalized)
     if self._deterministic:
       return mean
-    action = (mean + self._policy.std * self._next_noise()).astype(np.float32)
+    action = (mean + self._policy.std * self._rng.standard_normal(self._action_size)
+              ).astype(np.float32)
     record = self.segment
     record['observation'].append(flat)
     record['action'].append(action)
@@ -81,19 +85,8 @@ class PPOActor(core.Actor):
     record['value'].append(self._policy.value(normalized))
     return action
 
-  def _next_noise(self):
-    if self._config.noise_exponent == 0:
-      return self._rng.standard_normal(self._action_size)
-    if self._noise is None or self._noise_step == self._noise_length:
-      self._noise = noise.colored_noise(self._config.noise_exponent, self._action_size,
-                                        self._noise_length, self._rng)
-      self._noise_step = 0
-    self._noise_step += 1
-    return self._noise[:, self._noise_step - 1]
-
   def observe_first(self, timestep):
     del timestep  # The first observation is recorded by select_action.
-    self._noise = None  # Every episode draws its own noise.
 
   def observe(self, action, next_timestep):
     if self._deterministic:
@@ -114,7 +107,6 @@ class PPOActor(core.Actor):
     params, self._statistics, self._return_statistics = self._source.get_variables(
         VARIABLE_NAMES)
     self._policy = numpy_policy.NumpyPolicy(params, self._config.finger_shared,
-                                         self._config.finger_index,
-                                         self._config.bfloat16_matmuls)
+                                            self._config.finger_index)
     if self._deterministic:  # Acting alone needs only the policy's inputs.
       self._statistics = self._statistics.head(self._policy.input_size)

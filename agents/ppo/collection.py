@@ -22,7 +22,6 @@ import ray
 from agents.ppo import acting
 from dmgait import metrics
 from dmgait import suite
-from dmgait import task as task_module
 from dmgait import wrappers
 
 
@@ -49,16 +48,6 @@ class StepBudget(wrappers.EnvironmentWrapper):
       self.cut = True
       timestep = timestep._replace(step_type=dm_env.StepType.LAST)
     return timestep
-
-
-class _Variables:
-  """The variables a worker was sent, served to its actor (a VariableSource)."""
-
-  def __init__(self):
-    self.values = {}
-
-  def get_variables(self, names):
-    return [self.values[name] for name in names]
 
 
 def observation_keys(environment):
@@ -90,10 +79,8 @@ class Worker:
     self._budget = StepBudget(self._env)
     keys = observation_keys(self._env) + privileged_keys(self._env, config)
     action_size = self._env.action_spec().shape[0]
-    self._variables = _Variables()
-    episode_steps = int(round(task_module.TIME_LIMIT / self._env.control_timestep()))
-    self._actor = acting.PPOActor(config, keys, action_size, self._variables, seed,
-                                  noise_length=episode_steps)
+    self._variables = acting.HeldVariables()  # Those the worker was sent.
+    self._actor = acting.PPOActor(config, keys, action_size, self._variables, seed)
     self._loop = environment_loop.EnvironmentLoop(
         self._budget, self._actor, counter=counting.Counter(),
         logger=loggers.NoOpLogger(), should_update=False)
@@ -127,12 +114,6 @@ def actor_variables(source):
   return dict(zip(acting.VARIABLE_NAMES, source.get_variables(acting.VARIABLE_NAMES)))
 
 
-def check_policy_lag(policy_lag):
-  if policy_lag not in (0, 1):
-    raise ValueError(f'--policy_lag must be 0 (collect, then learn) or 1 (collect the next '
-                     f'batch while learning), got {policy_lag}')
-
-
 class Batches:
   """The learner's iterator: each iteration's segments from all the workers.
 
@@ -147,7 +128,6 @@ class Batches:
   """
 
   def __init__(self, workers, variables, iteration, policy_lag, pending_variables=None):
-    check_policy_lag(policy_lag)
     self.workers = workers  # Ray actor handles; may be set after construction.
     self._variables = variables  # () -> the learner's variables, as the actors take them.
     self._iteration = iteration  # The iteration whose batch is collected next.

@@ -1,6 +1,9 @@
-"""PPO hyper-parameters."""
+"""PPO hyper-parameters, and the command-line flags made from them."""
 
 import dataclasses
+import re
+
+from absl import flags
 
 
 @dataclasses.dataclass(frozen=True)
@@ -42,12 +45,6 @@ class PPOConfig:
       statistics (the value head's output is de-normalised for GAE).
     hidden_sizes: widths of the policy's and the value's MLP layers; 64-64
       learned the gait as often as 256-256 at about a sixth of the update's time.
-    bfloat16_matmuls: the MLPs' matmuls take bfloat16 operands (float32
-      results; weights, Adam and everything else stay float32), which this
-      machine's CPU (AMX) runs about 3 times faster in both passes
-      (`agents/ppo/layers.py`), in the learner and, so that PPO's ratio is
-      to the policy that acted, in the actors (docs/benchmarks.md). TPUs round
-      float32 matmuls so by default; CPUs without AMX run bfloat16 slower.
     finger_shared: one policy MLP for all five fingers, each finger's actions
       from its own view of the hand in its own frame (`agents/ppo/fingers.py`):
       the z-axis tasks' symmetry under a turn of 72 degrees, built in, so that a
@@ -58,17 +55,7 @@ class PPOConfig:
       from a grasp that looks alike to all of them, where the symmetric policy
       must move them alike; the symmetry is then learned, not built in.
     initial_log_std: the policy's initial log standard deviation.
-    noise_exponent: beta of the action noise's 1/f^beta power spectrum: 0 is
-      PPO's usual white noise; above 0 the noise of each joint keeps its
-      direction for longer at the same per-step variance (0.5 is the best on
-      average in Hollenstein et al. 2023, 1 is pink; `agents/ppo/noise.py`).
     observation_clip: normalised observations are clipped to +-this.
-    novelty_cost: weight of the random-network-distillation novelty bonus
-      added to every step's reward (`agents/ppo/novelty.py`); the bonus has
-      unit standard deviation; 0 turns it off. Outside the paper.
-    novelty_hidden_sizes: widths of the novelty target's and predictor's MLPs.
-    novelty_embedding_size: the size of their output, the embedding the
-      predictor learns to match.
     privileged_value: the value MLP also sees what only a simulation knows (the
       object's pose and velocities, the reward's inputs), as MuJoCo Playground's
       in-hand tasks give their critics; the policy's inputs are unchanged.
@@ -87,22 +74,78 @@ class PPOConfig:
   normalize_advantages: bool = True
   normalize_values: bool = False
   hidden_sizes: tuple = (64, 64)
-  bfloat16_matmuls: bool = False
   finger_shared: bool = False
   finger_index: bool = False
   initial_log_std: float = -1.0
-  noise_exponent: float = 0.0
   observation_clip: float = 10.0
-  novelty_cost: float = 0.0
-  novelty_hidden_sizes: tuple = (128, 128)
-  novelty_embedding_size: int = 64
   privileged_value: bool = False
 
+  def __post_init__(self):
+    if self.policy_lag not in (0, 1):
+      raise ValueError(f'policy_lag must be 0 (collect, then learn) or 1 (collect the next '
+                       f'batch while learning), got {self.policy_lag}')
+    if min(self.unroll_length, self.num_epochs, self.num_minibatches,
+           *self.hidden_sizes) < 1:
+      raise ValueError('unroll_length, num_epochs, num_minibatches and hidden_sizes must be '
+                       f'>= 1, got {self.unroll_length}, {self.num_epochs}, '
+                       f'{self.num_minibatches}, {self.hidden_sizes}')
+    if self.finger_index and not self.finger_shared:
+      raise ValueError('finger_index needs the finger-shared policy (finger_shared)')
 
-# Options that runs before commit 6b321f9 may record, with the values that
-# left them off; their code is at commit e3f6785 (docs/lab.md). Such a run
-# still evaluates; it resumes only if it left them off.
-RETIRED = dict(update_observation_statistics=True, value_warmup_iterations=0)
+  def check_batch(self, num_workers):
+    """Raises ValueError unless `num_workers` segments split into the minibatches."""
+    batch_size = num_workers * self.unroll_length
+    if batch_size % self.num_minibatches:
+      raise ValueError(f'workers x unroll_length ({batch_size}) must divide into '
+                       f'{self.num_minibatches} minibatches')
+
+
+# Options that older runs may record, with the values that left them off
+# (None: any value, it only shaped another retired option); their code is at
+# commit e3f6785 (docs/lab.md). Such a run still evaluates; it resumes only if
+# it left them off.
+RETIRED = dict(update_observation_statistics=True, value_warmup_iterations=0,
+               bfloat16_matmuls=False, noise_exponent=0.0, novelty_cost=0.0,
+               novelty_hidden_sizes=None, novelty_embedding_size=None)
+
+
+def _field_help():
+  """Each field's first sentence in PPOConfig's docstring, for its flag's help."""
+  attributes = PPOConfig.__doc__.split('Attributes:')[1]
+  entries = re.findall(r'^    (\w+): (.*?)(?=^    \w+: |\Z)', attributes, re.M | re.S)
+  return {name: ' '.join(text.split()).split('. ')[0].rstrip('.') + '.'
+          for name, text in entries}
+
+
+def define_flags(**defaults):
+  """Defines a flag per PPOConfig field, named after it; `defaults` replace the fields'."""
+  help_texts = _field_help()
+  define = {bool: flags.DEFINE_bool, int: flags.DEFINE_integer,
+            float: flags.DEFINE_float, tuple: flags.DEFINE_list}
+  for field in dataclasses.fields(PPOConfig):
+    default = defaults.get(field.name, field.default)
+    if isinstance(field.default, tuple) and default is not None:
+      default = [str(v) for v in default]
+    define[type(field.default)](field.name, default, help_texts[field.name])
+
+
+def from_flags(**values):
+  """The PPOConfig of the flags `define_flags` made; `values` replace theirs.
+
+  Raises:
+    ValueError: if a tuple field's flag holds something other than integers.
+  """
+  kwargs = {}
+  for field in dataclasses.fields(PPOConfig):
+    value = flags.FLAGS[field.name].value
+    if isinstance(field.default, tuple):
+      try:
+        value = tuple(int(v) for v in value)
+      except ValueError:
+        raise ValueError(f'--{field.name} must be integers separated by commas, '
+                         f'got {",".join(value)}') from None
+    kwargs[field.name] = value
+  return PPOConfig(**dict(kwargs, **values))
 
 
 def from_json(values):

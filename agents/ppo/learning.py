@@ -17,7 +17,6 @@ import rlax
 
 from agents.ppo import minibatches
 from agents.ppo import normalization
-from agents.ppo import novelty
 
 
 class TrainingState(NamedTuple):
@@ -65,10 +64,6 @@ class PPOLearner(core.Learner):
     self._observation_statistics = normalization.RunningStatistics.zeros(
         observation_size)
     self._return_statistics = normalization.RunningStatistics.zeros(1)
-    # The novelty bonus reads what the policy reads, never privileged inputs.
-    self._policy_input_size = policy_input_size or observation_size
-    self._novelty = (novelty.Novelty(config, self._policy_input_size, seed)
-                     if config.novelty_cost else None)
     self._update = jax.jit(self._make_update())
     self._gae = jax.jit(lambda r, e, v: advantages_and_returns(
         r, e, v, config.discount, config.gae_lambda))
@@ -140,13 +135,6 @@ class PPOLearner(core.Learner):
     if config.normalize_values:  # The value head works in normalised returns.
       values = values * self._return_statistics.std + self._return_statistics.mean
     rewards = np.asarray(segments['reward'], np.float64)
-    extra_metrics = {}
-    if self._novelty:
-      bonus = self._novelty.bonus(normalized[..., :self._policy_input_size],
-                                  segments['end'])
-      rewards = rewards + config.novelty_cost * bonus
-      extra_metrics = dict(novelty_bonus=float(bonus.mean()),
-                           novelty_loss=float(self._novelty.last_loss))
     advantages, returns = self._gae(
         rewards, np.asarray(segments['end'], np.float64), values)
     returns = np.asarray(returns)
@@ -164,7 +152,7 @@ class PPOLearner(core.Learner):
     self._state, metrics = self._update(self._state, batch)
     self._observation_statistics = self._observation_statistics.update(
         observations.reshape(-1, observations.shape[-1]))
-    self.last_metrics = dict({k: float(v) for k, v in metrics.items()}, **extra_metrics)
+    self.last_metrics = {k: float(v) for k, v in metrics.items()}
     if self._logger:
       self._logger.write(self.last_metrics)
 
@@ -180,13 +168,10 @@ class PPOLearner(core.Learner):
     """The learner's whole state, as numpy arrays: for checkpoints."""
     return dict(state=jax.device_get(self._state),
                 observation_statistics=tuple(self._observation_statistics),
-                return_statistics=tuple(self._return_statistics),
-                novelty=self._novelty.save() if self._novelty else None)
+                return_statistics=tuple(self._return_statistics))
 
   def restore(self, saved):
     self._state = TrainingState(*jax.tree.map(jnp.asarray, tuple(saved['state'])))
     self._observation_statistics = normalization.RunningStatistics(
         *saved['observation_statistics'])
     self._return_statistics = normalization.RunningStatistics(*saved['return_statistics'])
-    if self._novelty:
-      self._novelty.restore(saved['novelty'])

@@ -12,16 +12,6 @@ from agents.ppo import normalization
 from dmgait import task as task_module
 
 
-class _Saved:
-  """Serves a checkpoint's variables to an actor (an Acme VariableSource)."""
-
-  def __init__(self, variables):
-    self._variables = variables
-
-  def get_variables(self, names):
-    return [self._variables[name] for name in names]
-
-
 # Runs from before config.json recorded the physics trained with MuJoCo's
 # defaults (2 ms steps).
 PHYSICS_UNRECORDED = dataclasses.asdict(task_module.PhysicsOptions())
@@ -48,7 +38,8 @@ _RETIRED_SETTINGS = dict(gait_fraction=0.0, explored_fraction=0.0)
 def retired_options(settings):
   """The retired options a run's settings turned on (it cannot be resumed)."""
   used = [k for k, off in _RETIRED_SETTINGS.items() if settings.get(k, off) != off]
-  used += [k for k, off in config_module.RETIRED.items() if settings['ppo'].get(k, off) != off]
+  used += [k for k, off in config_module.RETIRED.items()
+           if off is not None and settings['ppo'].get(k, off) != off]
   if settings.get('clone', {}).get('episodes'):
     used.append('clone_episodes')
   return used
@@ -81,7 +72,7 @@ def greedy_actor(config, saved, observation_keys, action_size):
           *learner['observation_statistics']),
       return_statistics=normalization.RunningStatistics(*learner['return_statistics'])
       if config.normalize_values else None)
-  actor = acting.PPOActor(config, observation_keys, action_size, _Saved(variables),
+  actor = acting.PPOActor(config, observation_keys, action_size, acting.HeldVariables(variables),
                           seed=0, deterministic=True)
   actor.update()
   return actor

@@ -18,7 +18,7 @@ class PPONetworks:
 
 
 def make_networks(action_size, hidden_sizes, initial_log_std, policy_input_size=None,
-                  finger_shared=False, finger_index=False, bfloat16=False):
+                  finger_shared=False, finger_index=False):
   """Separate policy and value MLPs; the policy's log std is state-independent.
 
   The policy reads the first `policy_input_size` observation entries (all when
@@ -26,7 +26,6 @@ def make_networks(action_size, hidden_sizes, initial_log_std, policy_input_size=
   `finger_shared` the policy's entries are the fingers' rows and one MLP gives
   each finger's actions from its view (`agents/ppo/fingers.py`), with one log
   std per joint of a finger; `finger_index` adds the finger's index to its view.
-  `bfloat16` rounds the MLPs' matmul operands (`agents/ppo/layers.py`).
   """
   shared = fingers.NUM_FINGERS if finger_shared else 1
 
@@ -38,8 +37,7 @@ def make_networks(action_size, hidden_sizes, initial_log_std, policy_input_size=
       # A row per sample and finger: the layers' products and their gradients
       # are then 2-D, which XLA runs without transposed copies of the batch.
       policy_input = views.reshape(-1, views.shape[-1])
-    torso = layers.MLP(hidden_sizes, activate_final=True, bfloat16=bfloat16,
-                       name='policy_torso')(policy_input)
+    torso = layers.MLP(hidden_sizes, activate_final=True, name='policy_torso')(policy_input)
     # A near-zero initial mean: the untrained policy holds the grasp and
     # explores around it, instead of drifting every joint one way.
     mean = hk.Linear(action_size // shared, w_init=hk.initializers.VarianceScaling(1e-4),
@@ -48,8 +46,7 @@ def make_networks(action_size, hidden_sizes, initial_log_std, policy_input_size=
     log_std = jnp.tile(hk.get_parameter(
         'log_std', (action_size // shared,),
         init=hk.initializers.Constant(initial_log_std)), shared)
-    value = layers.MLP(tuple(hidden_sizes) + (1,), bfloat16=bfloat16,
-                       name='value')(observation)
+    value = layers.MLP(tuple(hidden_sizes) + (1,), name='value')(observation)
     policy = distrax.MultivariateNormalDiag(mean, jnp.exp(log_std) * jnp.ones_like(mean))
     return policy, value[..., 0]
 

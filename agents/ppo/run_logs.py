@@ -6,6 +6,7 @@ import math
 import pathlib
 
 from acme.utils import loggers
+import numpy as np
 
 from dmgait import atomic
 
@@ -13,7 +14,19 @@ COLUMNS = (
     'iteration', 'env_steps', 'wall_time_s', 'steps_per_second', 'episodes',
     'episode_return', 'rotation_rad', 'rotation_fingertips_rad', 'drop_rate',
     'episode_length', 'regrasps', 'loss', 'policy_loss', 'value_loss', 'entropy', 'approx_kl',
-    'clip_fraction', 'collect_s', 'learn_s', 'novelty_bonus')
+    'clip_fraction', 'collect_s', 'learn_s')
+
+
+def iteration_row(progress, batches, learner_metrics, batch_size, seconds):
+  """An iteration's row: progress, the episodes it finished, time, the update's metrics."""
+  episodes = batches.episodes
+  mean = lambda key: float(np.mean([e[key] for e in episodes])) if episodes else math.nan
+  return dict(
+      progress, steps_per_second=batch_size / seconds, episodes=len(episodes),
+      episode_return=mean('episode_return'), rotation_rad=mean('rotation_rad'),
+      rotation_fingertips_rad=mean('rotation_fingertips_rad'), drop_rate=mean('dropped'),
+      episode_length=mean('steps'), regrasps=mean('regrasps'), collect_s=batches.collect_s,
+      learn_s=seconds - batches.wait_s, **learner_metrics)
 
 
 class MetricsCSV(loggers.Logger):
@@ -23,7 +36,9 @@ class MetricsCSV(loggers.Logger):
     self._path = pathlib.Path(path)
     rows = []
     if resume_iteration is not None and self._path.exists():
-      rows = [r for r in read(self._path) if int(r['iteration']) <= resume_iteration]
+      # Columns this version no longer writes are dropped.
+      rows = [{k: r.get(k, '') for k in COLUMNS} for r in read(self._path)
+              if int(r['iteration']) <= resume_iteration]
     self._rows = rows
     self._flush()
 
