@@ -6,7 +6,7 @@ For each --setting (fields of `dmgait.task.PhysicsOptions`, such as
 `timestep=0.01,cone=pyramidal`), all in one process so that the speeds compare:
 
 - speed: control steps/s of random actions on the cube and env.step over the
-  raw mj_step calls it contains (`dmgait.benchmark`), measured in --rounds
+  raw MuJoCo calls it makes (`dmgait.benchmark`), measured in --rounds
   rounds that each visit every setting, medians reported;
 - grasps: SGS acceptance, the mean fingertips on the object of the banked
   grasps, and the share of --grasps of them still held after --hold s of zero
@@ -64,7 +64,7 @@ _PRESS_FORCES = (0.5, 1.0, 2.0)  # N, on fingertip 0 along the palm's normal.
 
 
 def speed(options, seed):
-  """Control steps/s of random actions on the cube, and env.step / raw mj_step."""
+  """Control steps/s of random actions on the cube, and env.step / its raw MuJoCo calls."""
   env = suite.load('hand', 'gait_cube_z', task_kwargs=dict(
       random=seed, physics=options, bank_size=_BANK_SIZE.value))
   env_s, raw_s = benchmark.time_steps(env, _SPEED_STEPS.value, seed)

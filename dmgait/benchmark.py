@@ -7,11 +7,14 @@ The default physics (`dmgait.task.PHYSICS`) is timed against --reference, the
 --rounds so that the machine's drift reaches both alike.
 
 Each control step is timed twice on the same state: once as `env.step(action)`,
-once as the same number of bare `mujoco.mj_step` calls on a copy of the data
-taken just before it, with the set-points the step applied. Their ratio is the
-cost of everything the environment adds (action handling, touch, reward,
-observations). The same is measured for composer's stock `Environment`, which
-steps the physics one timestep at a time, and the time of a reset from the bank.
+once as the bare MuJoCo calls it makes (`environment.step_physics`: the
+physics steps and the forward pass that reads the sensors at their end) on a
+copy of the data taken just before it, with the set-points the step applied.
+Their ratio is the cost of everything the environment adds in Python (action
+handling, touch, reward, observations). The same is measured for composer's
+stock `Environment` against its `mj_step` calls, one per physics step, and
+the time of a reset from the bank. The speed-up of the default over the
+reference includes everything, the forward pass too.
 """
 
 import time
@@ -22,6 +25,7 @@ from dm_control import composer
 import mujoco
 import numpy as np
 
+from dmgait import environment
 from dmgait import suite
 from dmgait import task as task_module
 
@@ -29,7 +33,7 @@ _BLOCK = 50  # Steps per block of the median ratio.
 
 
 def time_steps(env, steps, seed):
-  """Returns per-step seconds in env.step and in the same raw mj_step calls."""
+  """Returns per-step seconds in env.step and in the same raw MuJoCo calls."""
   rng = np.random.RandomState(seed)
   spec = env.action_spec()
   substeps = round(env.control_timestep() / env.physics.timestep())
@@ -42,14 +46,18 @@ def time_steps(env, steps, seed):
       timestep = env.reset()
     data = env.physics.data.ptr
     mujoco.mj_copyData(scratch, model, data)
+    stages_current = getattr(env, 'physics_stages_current', None)
     action = rng.uniform(spec.minimum, spec.maximum, spec.shape)
     start = time.perf_counter()
     timestep = env.step(action)
     env_seconds[i] = time.perf_counter() - start
     scratch.ctrl[:] = data.ctrl
     start = time.perf_counter()
-    for _ in range(substeps):
-      mujoco.mj_step(model, scratch)
+    if stages_current is None:  # composer's stock Environment.
+      for _ in range(substeps):
+        mujoco.mj_step(model, scratch)
+    else:
+      environment.step_physics(model, scratch, substeps, stages_current)
     raw_seconds[i] = time.perf_counter() - start
   return env_seconds, raw_seconds
 
@@ -91,8 +99,9 @@ def main(argv):
       substeps = round(environment.control_timestep() / environment.physics.timestep())
       rates.setdefault(name, []).append(flags.FLAGS.steps / env_s.sum())
       print(f'  {name:21s} {flags.FLAGS.steps / env_s.sum():7.0f} control steps/s   '
-            f'env.step / raw mj_step = {total:.3f} (median of {_BLOCK}-step blocks '
-            f'{median:.3f})   (raw: {flags.FLAGS.steps * substeps / raw_s.sum():.0f} mj_step/s)')
+            f'env.step / raw MuJoCo = {total:.3f} (median of {_BLOCK}-step blocks '
+            f'{median:.3f})   (raw: {flags.FLAGS.steps * substeps / raw_s.sum():.0f} '
+            f'physics steps/s)')
   speedups = [a / b for a, b in zip(rates['dmgait Environment'], rates['reference'])]
   print(f'  default / reference control steps/s: {np.median(speedups):.2f} '
         f'(median of rounds: {", ".join(f"{x:.2f}" for x in speedups)})')

@@ -35,6 +35,24 @@ _SENSORS_OFF = int(mujoco.mjtDisableBit.mjDSBL_SENSOR)
 _UPDATER_STEPS = 2
 
 
+def step_physics(model, data, steps, stages_current):
+  """Runs `steps` physics steps, then evaluates every sensor at the new state.
+
+  `stages_current`: whether the position and velocity stages of `data` are
+  those of its state (as after this function), so the first step need only
+  finish with `mj_step2`.
+  """
+  options = model.opt
+  options.disableflags |= _SENSORS_OFF
+  try:
+    (mujoco.mj_step2 if stages_current else mujoco.mj_step)(model, data)
+    if steps > 1:
+      mujoco.mj_step(model, data, steps - 1)
+  finally:
+    options.disableflags &= ~_SENSORS_OFF
+  mujoco.mj_forward(model, data)
+
+
 class _Updater(observation.Updater):
   """composer's `Updater`, reading plain observables directly."""
 
@@ -89,7 +107,6 @@ class Environment(composer.Environment):
     self._n_sub_steps = 1
     # Looked up once per compiled model, not once per step.
     self._model, self._data = self._physics.model.ptr, self._physics.data.ptr
-    self._options = self._model.opt
     self._warnings = self._data.warning.number  # A live view of MuJoCo's counters.
 
   def reset(self):
@@ -97,7 +114,7 @@ class Environment(composer.Environment):
     return super().reset()
 
   def close(self):
-    self._model = self._data = self._options = self._warnings = None
+    self._model = self._data = self._warnings = None
     super().close()
 
   def _make_observation_updater(self):
@@ -106,18 +123,15 @@ class Environment(composer.Environment):
     return _Updater(self._task.observables, _UPDATER_STEPS,
                                self._strip_singleton_obs_buffer_dim, pad)
 
+  @property
+  def physics_stages_current(self):
+    """Whether the next step may start from the last one's forward (not after a reset)."""
+    return self._stages_current
+
   def _substep(self, action):
-    model, data, options = self._model, self._data, self._options
     before = self._warnings.tolist()
-    options.disableflags |= _SENSORS_OFF
-    try:
-      # The end-of-step forward left the position and velocity stages current.
-      (mujoco.mj_step2 if self._stages_current else mujoco.mj_step)(model, data)
-      if self._physics_steps_per_control_step > 1:
-        mujoco.mj_step(model, data, self._physics_steps_per_control_step - 1)
-    finally:
-      options.disableflags &= ~_SENSORS_OFF
-    mujoco.mj_forward(model, data)
+    step_physics(self._model, self._data, self._physics_steps_per_control_step,
+                 self._stages_current)
     self._stages_current = True
     after = self._warnings.tolist()
     if after != before:

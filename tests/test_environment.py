@@ -81,6 +81,6 @@ def test_the_benchmark_command_runs_and_its_median_ignores_a_burst():
        '--resets', '5', '--rounds', '2'], capture_output=True, text=True,
       env=dict(os.environ, PYTHONWARNINGS='ignore'))
   assert result.returncode == 0, result.stderr[-2000:]
-  assert result.stdout.count('env.step / raw mj_step') == 3 * 2  # Three environments a round.
+  assert result.stdout.count('env.step / raw MuJoCo') == 3 * 2  # Three environments a round.
   assert 'reference timestep=0.002: 25 physics steps of 2 ms' in result.stdout
   assert 'default / reference control steps/s' in result.stdout
