@@ -41,7 +41,8 @@ _PERTURBATION_FORCE = flags.DEFINE_float('perturbation_force', 0.0, 'Random forc
 _PERTURBATION_RATE = flags.DEFINE_float('perturbation_rate', 10.0, 'How often the force is redrawn (Hz).')
 _JSON = flags.DEFINE_bool('json', False, 'Print one JSON object instead of a table.')
 _VIDEO = flags.DEFINE_string('video', None, 'Write the first episode as an mp4 here.')
-_VIDEO_SECONDS = flags.DEFINE_float('video_seconds', 15.0, 'Longest video, in simulated seconds.')
+_VIDEO_SECONDS = flags.DEFINE_float('video_seconds', 30.0, 'Longest video, in simulated seconds.')
+_CAMERA = flags.DEFINE_enum('camera', 'close', ['close', 'top'], 'Camera of the video; the task\'s axis is drawn in.')
 
 
 
@@ -84,7 +85,7 @@ def main(argv):
   actor = loading.greedy_actor(config, saved, keys, env.action_spec().shape[0])
 
   episodes, frames = evaluation.rollouts(
-      env, actor, _EPISODES.value, _VIDEO_SECONDS.value if _VIDEO.value else 0.0)
+      env, actor, _EPISODES.value, _VIDEO_SECONDS.value if _VIDEO.value else 0.0, _CAMERA.value)
   if _VIDEO.value:
     import imageio  # pylint: disable=g-import-not-at-top
     imageio.mimwrite(_VIDEO.value, frames, fps=round(1 / env.control_timestep()))

@@ -13,6 +13,7 @@ from absl import flags
 import imageio
 import numpy as np
 
+from dmgait import frames
 from dmgait import scripted_gait
 from dmgait import suite
 
@@ -26,19 +27,20 @@ _SECONDS = flags.DEFINE_float('seconds', 5.0, 'Simulated seconds to record.')
 _CAMERA = flags.DEFINE_enum('camera', 'close', ['close', 'top'], 'MJCF camera to film.')
 _INIT = flags.DEFINE_enum('init', 'sgs', ['sgs', 'fixed'], 'Initial state distribution.')
 _SEED = flags.DEFINE_integer('seed', 0, 'Seed of the episode and the random actions.')
-_SIZE = flags.DEFINE_list('size', ['240', '320'], 'Frame height,width in pixels.')
+_SIZE = flags.DEFINE_list('size', [str(frames.HEIGHT), str(frames.WIDTH)], 'Frame height,width in pixels.')
 
 
 def record(env, policy, seconds, camera, height, width):
   """Returns the frames of one episode (restarted if it ends early)."""
-  frames = []
+  images = []
   timestep = env.reset()
   for _ in range(int(round(seconds / env.control_timestep()))):
-    frames.append(env.physics.render(height, width, camera_id=camera))
+    images.append(frames.render(env.physics, env.task, camera,
+                                f'{env.physics.time():4.1f} s', height, width))
     timestep = env.step(policy(timestep))
     if timestep.last():
       timestep = env.reset()
-  return frames
+  return images
 
 
 def main(argv):

@@ -9,6 +9,9 @@
     <global offwidth="640" offheight="480"/>
   </visual>
   <asset>
+    <!-- A light sky, so that videos have no black background. -->
+    <texture name="sky" type="skybox" builtin="gradient" rgb1="0.55 0.65 0.78" rgb2="0.95 0.96 0.98"
+             width="128" height="128"/>
     <texture name="grid" type="2d" builtin="checker" rgb1="0.82 0.82 0.8" rgb2="0.72 0.72 0.7"
              width="256" height="256" mark="edge" markrgb="0.6 0.6 0.6"/>
     <material name="table" texture="grid" texrepeat="8 8" texuniform="true"/>

@@ -2,15 +2,17 @@
 
 import numpy as np
 
+from dmgait import frames as frames_module
 from dmgait import metrics
 from dmgait import task as task_module
 
 
-def rollouts(env, actor, episodes, video_seconds=0.0, size=(240, 320)):
+def rollouts(env, actor, episodes, video_seconds=0.0, camera='close'):
   """Runs `episodes` of `actor` on a `metrics.PhysicalMetrics` environment.
 
   Returns each episode's summary (with its return) and the first episode's
-  frames from the 'close' camera, up to `video_seconds` of simulated time.
+  frames from `camera`, up to `video_seconds` of simulated time, captioned
+  with the time and the radians turned.
   """
   summaries, frames = [], []
   for episode in range(episodes):
@@ -18,7 +20,8 @@ def rollouts(env, actor, episodes, video_seconds=0.0, size=(240, 320)):
     total = 0.0
     while not timestep.last():
       if episode == 0 and len(frames) * env.control_timestep() < video_seconds:
-        frames.append(env.physics.render(*size, camera_id='close'))
+        caption = f'{env.physics.time():4.1f} s, {env.rotation:+.2f} rad'
+        frames.append(frames_module.render(env.physics, env.task, camera, caption))
       timestep = env.step(actor.select_action(timestep.observation))
       total += timestep.reward
     summaries.append(dict(env.summary(), episode_return=total))
