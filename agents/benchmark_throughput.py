@@ -30,6 +30,7 @@ import ray
 
 from agents import cli
 from agents.ppo import builder as builder_module
+from agents.ppo import cluster
 from agents.ppo import config as config_module
 from agents.ppo import fingers
 from dmgait import suite
@@ -77,8 +78,7 @@ def main(argv):
     cli.fail(e)
   sizes = builder_module.environment_sizes(probe, config)
   probe.close()
-  ray.init(num_cpus=os.cpu_count(), include_dashboard=False, log_to_driver=False,
-           logging_level='ERROR')
+  cluster.start(None, os.cpu_count())
   rounds = [[measure(n, config, sizes) for n in (1, 2)]
             for _ in range(_ROUNDS.value)]
   one, two = ({key: statistics.median(r[n][key] for r in rounds) for key in rounds[0][n]}

@@ -78,7 +78,9 @@ def main(argv):
       perturbation_force=_PERTURBATION_FORCE.value,
       perturbation_rate=_PERTURBATION_RATE.value, random=_SEED.value)
   try:
-    env = metrics.PhysicalMetrics(suite.load('hand', task, task_kwargs=task_kwargs))
+    env = metrics.PhysicalMetrics(suite.load(
+        'hand', task, task_kwargs=task_kwargs,
+        environment_kwargs=dict(raise_exception_on_physics_error=False)))
   except ValueError as e:
     cli.fail(e)
   keys = collection.observation_keys(env)

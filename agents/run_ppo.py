@@ -24,10 +24,12 @@ sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent.parent))
 
 from absl import app  # pylint: disable=g-import-not-at-top
 from absl import flags
+import ray
 
 from agents import cli
 from agents.ppo import builder as builder_module
 from agents.ppo import checkpoints
+from agents.ppo import cluster
 from agents.ppo import config as config_module
 from agents.ppo import fingers
 from agents.ppo import loading
@@ -63,7 +65,8 @@ def main(argv):
   saved = None
   if _RESUME.value:
     try:
-      settings, config, saved = loading.load_run(run_dir)
+      # A run stopped before its first checkpoint starts again from its config.
+      settings, config, saved = loading.load_run(run_dir, missing_ok=True)
     except checkpoints.CheckpointError as e:
       cli.fail(f'cannot resume: {e}')
     if loading.retired_options(settings):
@@ -108,10 +111,10 @@ def main(argv):
                                  saved and saved.get('pending_variables'))
   building = concurrent.futures.ThreadPoolExecutor(1).submit(
       builder.make_learner, batches, saved and saved['learner'])
-  import ray  # pylint: disable=g-import-not-at-top
-  ray.init(address=_RAY_ADDRESS.value, num_cpus=None if _RAY_ADDRESS.value
-           else settings['num_workers'], include_dashboard=False,
-           log_to_driver=False, logging_level='ERROR')
+  try:
+    cluster.start(_RAY_ADDRESS.value, settings['num_workers'])
+  except cluster.ClusterError as e:
+    cli.fail(e)
   batches.workers = builder.make_workers()
   learner = building.result()
   logger = run_logs.MetricsCSV(run_dir / 'metrics.csv',

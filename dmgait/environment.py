@@ -26,6 +26,7 @@ observation is asked for; otherwise it is composer's updater unchanged.
 
 from dm_control import composer
 from dm_control.composer import observation
+from dm_control.rl import control
 import mujoco
 import numpy as np
 
@@ -87,6 +88,10 @@ class _Updater(observation.Updater):
 class Environment(composer.Environment):
   """`composer.Environment` with batched physics substeps.
 
+  With `raise_exception_on_physics_error=False` (composer's option) a
+  divergence ends the episode (reward 0, discount 0) instead of raising, and
+  `physics_diverged` says so until the next reset.
+
   Raises:
     ValueError: at construction, if the task or an entity has a substep hook.
   """
@@ -99,6 +104,7 @@ class Environment(composer.Environment):
         if getattr(type(owner), hook) is not getattr(base, hook):
           raise ValueError(f'{type(owner).__name__} overrides {hook}; batched '
                            'substeps would skip it. Use composer.Environment.')
+    self._stages_current = self.physics_diverged = False
     super().__init__(task, *args, **kwargs)
 
   def _recompile_physics_and_update_observables(self):
@@ -111,6 +117,7 @@ class Environment(composer.Environment):
 
   def reset(self):
     self._stages_current = False
+    self.physics_diverged = False
     return super().reset()
 
   def close(self):
@@ -138,6 +145,10 @@ class Environment(composer.Environment):
       # A divergence (or another MuJoCo warning): replay the counts under
       # dm_control's check, which raises PhysicsError or logs as it always does.
       self._warnings[:] = before
-      with self._physics.check_invalid_state():
-        self._warnings[:] = after
+      try:
+        with self._physics.check_invalid_state():
+          self._warnings[:] = after
+      except control.PhysicsError:
+        self.physics_diverged = True
+        raise
     self._observation_updater.update()

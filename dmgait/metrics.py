@@ -54,6 +54,7 @@ class PhysicalMetrics(wrappers.EnvironmentWrapper):
     self.held_spin = []  # w.k at each step with >= 3 fingertips on the object.
     self.dropped = False
     self.time_to_drop = None  # Seconds, when dropped.
+    self.diverged = False  # The physics diverged, which ended the episode.
     self.contacts = np.zeros(self._num_tips + 1, int)  # Steps with n_c = 0..5.
     self.regrasps = np.zeros(self._num_tips, int)  # Per fingertip.
     self.steps = 0
@@ -110,6 +111,10 @@ class PhysicalMetrics(wrappers.EnvironmentWrapper):
     if timestep.first():  # The environment restarted itself after a LAST.
       self._begin_episode()
       return timestep
+    if self._environment.physics_diverged:
+      # MuJoCo reset the state: the step says nothing about the turn or the grasp.
+      self.diverged = True
+      return timestep
     task = self._environment.task
     state = task.grasp_state
     spin = float(state.angular_velocity @ task.axis)
@@ -138,6 +143,7 @@ class PhysicalMetrics(wrappers.EnvironmentWrapper):
         angvel_held=float(np.mean(self.held_spin)) if self.held_spin else 0.0,
         dropped=self.dropped,
         time_to_drop_s=self.time_to_drop,
+        diverged=self.diverged,
         steps=self.steps,
         contacts=self.contacts.copy(),
         regrasps=int(self.regrasps.sum()),

@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 import ray
 
+from agents.ppo import cluster
 from agents.ppo import collection
 from agents.ppo import config as config_module
 from agents.ppo import networks
@@ -17,7 +18,7 @@ OBSERVATION_SIZE = 65  # The hand's observables of the z-axis tasks.
 
 @pytest.fixture(scope='module')
 def workers():
-  ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False, logging_level='ERROR')
+  cluster.start(None, 2)
   yield [collection.RemoteWorker.remote(TASK, TASK_KWARGS, CONFIG, 0, i) for i in range(2)]
   ray.shutdown()
 

@@ -64,14 +64,19 @@ class PPOBuilder:
     learner.warm_up(self._num_workers, self._config.unroll_length, self._sizes.action)
     return learner
 
+  def make_worker(self, index):
+    """A Ray actor on one CPU: an environment, an actor and an Acme loop."""
+    return collection.RemoteWorker.remote(self._task, self._task_kwargs, self._config,
+                                          self._seed, index)
+
   def make_workers(self):
-    """Ray actors, one CPU each, each an environment, an actor and an Acme loop."""
-    return [collection.RemoteWorker.remote(self._task, self._task_kwargs, self._config,
-                                           self._seed, index)
-            for index in range(self._num_workers)]
+    return [self.make_worker(index) for index in range(self._num_workers)]
 
   def make_batches(self, variable_source, iteration=0, pending_variables=None):
-    """The learner's iterator; its `workers` are set once Ray has started them."""
+    """The learner's iterator; its `workers` are set once Ray has started them.
+
+    `variable_source`: () -> the learner. A worker that dies is replaced.
+    """
     return collection.Batches(
         None, lambda: collection.actor_variables(variable_source()), iteration,
-        self._config.policy_lag, pending_variables)
+        self._config.policy_lag, pending_variables, make_worker=self.make_worker)

@@ -12,6 +12,8 @@ checkpoint collects exactly what the uninterrupted run would have.
 import os
 import time
 
+from absl import logging
+
 from acme import environment_loop
 from acme.utils import counting
 from acme.utils import loggers
@@ -23,6 +25,12 @@ from agents.ppo import acting
 from dmgait import metrics
 from dmgait import suite
 from dmgait import wrappers
+
+
+def resident_mb():
+  """This process's resident memory (MB), from /proc (Linux)."""
+  with open('/proc/self/statm') as f:
+    return int(f.read().split()[1]) * os.sysconf('SC_PAGE_SIZE') / 2**20
 
 
 def iteration_seed(seed, worker, iteration):
@@ -74,8 +82,10 @@ class Worker:
   def __init__(self, task, task_kwargs, config, seed, index):
     os.environ.setdefault('MUJOCO_GL', 'osmesa')
     self._seed, self._index = seed, index
-    self._env = metrics.PhysicalMetrics(
-        suite.load('hand', task, task_kwargs=dict(task_kwargs, random=seed)))
+    # A divergence ends its episode, which is counted; the worker goes on.
+    self._env = metrics.PhysicalMetrics(suite.load(
+        'hand', task, task_kwargs=dict(task_kwargs, random=seed),
+        environment_kwargs=dict(raise_exception_on_physics_error=False)))
     self._budget = StepBudget(self._env)
     keys = observation_keys(self._env) + privileged_keys(self._env, config)
     action_size = self._env.action_spec().shape[0]
@@ -103,7 +113,9 @@ class Worker:
         episodes.append(dict(self._env.summary(),
                              episode_return=float(result['episode_return'])))
     segment = {k: np.asarray(v) for k, v in self._actor.segment.items()}
-    return dict(segment=segment, episodes=episodes, seconds=time.time() - start)
+    return dict(segment=segment, episodes=episodes, seconds=time.time() - start,
+                node=ray.get_runtime_context().get_node_id() if ray.is_initialized() else None,
+                resident_mb=resident_mb())
 
 
 RemoteWorker = ray.remote(num_cpus=1)(Worker)
@@ -125,37 +137,69 @@ class Batches:
   APPO). `pending_variables` are then the variables of the batch under way,
   which a checkpoint keeps so that a resumed run collects what the
   uninterrupted one would have.
+
+  A worker whose process dies is replaced by `make_worker(index)`, which
+  collects the dead one's segment again: a segment depends only on the
+  variables and the seeds, so the batch is the one the dead worker would have
+  returned. `restarts` counts the replacements of the last batch.
   """
 
-  def __init__(self, workers, variables, iteration, policy_lag, pending_variables=None):
+  def __init__(self, workers, variables, iteration, policy_lag, pending_variables=None,
+               make_worker=None, max_restarts=3):
     self.workers = workers  # Ray actor handles; may be set after construction.
     self._variables = variables  # () -> the learner's variables, as the actors take them.
     self._iteration = iteration  # The iteration whose batch is collected next.
     self._lag = policy_lag
     self.pending_variables = pending_variables
+    self._make_worker = make_worker
+    self._max_restarts = max_restarts  # Of one worker in one iteration.
     self._pending = None
-    self.episodes, self.collect_s, self.wait_s = [], 0.0, 0.0
+    self.episodes, self.collect_s, self.wait_s, self.restarts, self.nodes = [], 0.0, 0.0, 0, 0
+    self.worker_mb = 0.0  # The largest resident memory of a worker, last batch.
 
   def _launch(self, variables):
     if self._lag:
       self.pending_variables = variables
     shared = ray.put(variables)
-    self._pending = [w.collect.remote(shared, self._iteration) for w in self.workers]
+    self._pending = (shared, self._iteration,
+                     [w.collect.remote(shared, self._iteration) for w in self.workers])
     self._iteration += 1
+
+  def _gather(self):
+    """The pending segments, in worker order; a dead worker is replaced."""
+    shared, iteration, futures = self._pending
+    results = []
+    for index, future in enumerate(futures):
+      for attempt in range(self._max_restarts + 1):
+        try:
+          results.append(ray.get(future))
+          break
+        except ray.exceptions.RayActorError as e:
+          if self._make_worker is None or attempt == self._max_restarts:
+            raise
+          logging.warning('Worker %d died in iteration %d (%s); starting a replacement.',
+                          index, iteration, type(e).__name__)
+          self.restarts += 1
+          self.workers[index] = self._make_worker(index)
+          future = self.workers[index].collect.remote(shared, iteration)
+    return results
 
   def __iter__(self):
     return self
 
   def __next__(self):
+    self.restarts = 0  # Of this iteration's workers.
     if self._pending is None:  # The first batch, or every batch without lag.
       resumed = self._lag and self.pending_variables is not None
       self._launch(self.pending_variables if resumed else self._variables())
     start = time.time()
-    results = ray.get(self._pending)
+    results = self._gather()
     self.wait_s = time.time() - start
     self._pending = None
     if self._lag:
       self._launch(self._variables())  # Collected while the learner learns from `results`.
     self.episodes = [e for r in results for e in r['episodes']]
+    self.nodes = len({r['node'] for r in results})  # The Ray nodes that collected it.
+    self.worker_mb = max(r['resident_mb'] for r in results)
     self.collect_s = max(r['seconds'] for r in results)
     return {k: np.stack([r['segment'][k] for r in results]) for k in results[0]['segment']}

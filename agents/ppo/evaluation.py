@@ -52,4 +52,5 @@ def report(episodes):
       drop_rate=len(drops) / len(episodes),
       time_to_drop_s_mean=float(np.mean(drops)) if drops else None,
       contacts_histogram=(contacts / max(contacts.sum(), 1)).round(4).tolist(),
-      regrasps_median=float(np.median(regrasps)), regrasps_mean=float(np.mean(regrasps)))
+      regrasps_median=float(np.median(regrasps)), regrasps_mean=float(np.mean(regrasps)),
+      divergences=sum(e['diverged'] for e in episodes))

@@ -45,8 +45,12 @@ def retired_options(settings):
   return used
 
 
-def load_run(run_dir, checkpoint=None):
-  """Returns (settings, PPOConfig, saved state) of a run, or raises CheckpointError."""
+def load_run(run_dir, checkpoint=None, missing_ok=False):
+  """Returns (settings, PPOConfig, saved state) of a run, or raises CheckpointError.
+
+  With `missing_ok` a run that has no checkpoint yet (it was stopped before
+  its first) has saved state None.
+  """
   run_dir = pathlib.Path(run_dir)
   if not run_dir.is_dir():
     raise checkpoints.CheckpointError(f'no run directory {run_dir}')
@@ -57,8 +61,12 @@ def load_run(run_dir, checkpoint=None):
     raise checkpoints.CheckpointError(f'{run_dir} has no config.json') from None
   except (ValueError, KeyError, TypeError) as e:
     raise checkpoints.CheckpointError(f'{run_dir}/config.json is corrupt ({e})') from None
-  saved = (checkpoints.load(checkpoint) if checkpoint
-           else checkpoints.load_latest(run_dir / 'checkpoints'))
+  if checkpoint:
+    saved = checkpoints.load(checkpoint)
+  elif missing_ok and not checkpoints.list_checkpoints(run_dir / 'checkpoints'):
+    saved = None
+  else:
+    saved = checkpoints.load_latest(run_dir / 'checkpoints')
   return settings, config, saved
 
 

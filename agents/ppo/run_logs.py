@@ -8,13 +8,16 @@ import pathlib
 from acme.utils import loggers
 import numpy as np
 
+from agents.ppo import collection
+
 from dmgait import atomic
 
 COLUMNS = (
     'iteration', 'env_steps', 'wall_time_s', 'steps_per_second', 'episodes',
     'episode_return', 'rotation_rad', 'rotation_fingertips_rad', 'drop_rate',
     'episode_length', 'regrasps', 'loss', 'policy_loss', 'value_loss', 'entropy', 'approx_kl',
-    'clip_fraction', 'collect_s', 'learn_s')
+    'clip_fraction', 'collect_s', 'learn_s', 'divergences', 'worker_restarts', 'worker_nodes',
+    'learner_mb', 'worker_mb')
 
 
 def iteration_row(progress, batches, learner_metrics, batch_size, seconds):
@@ -26,7 +29,9 @@ def iteration_row(progress, batches, learner_metrics, batch_size, seconds):
       episode_return=mean('episode_return'), rotation_rad=mean('rotation_rad'),
       rotation_fingertips_rad=mean('rotation_fingertips_rad'), drop_rate=mean('dropped'),
       episode_length=mean('steps'), regrasps=mean('regrasps'), collect_s=batches.collect_s,
-      learn_s=seconds - batches.wait_s, **learner_metrics)
+      learn_s=seconds - batches.wait_s, divergences=sum(e['diverged'] for e in episodes),
+      worker_restarts=batches.restarts, worker_nodes=batches.nodes,
+      learner_mb=collection.resident_mb(), worker_mb=batches.worker_mb, **learner_metrics)
 
 
 class MetricsCSV(loggers.Logger):

@@ -1,0 +1,54 @@
+"""Ray for a training run: a local instance, or a cluster at an address.
+
+Ray replaces a loopback address (127.0.0.1, localhost) by the machine's
+network address before it connects, so a driver told 127.0.0.1 looked for the
+cluster elsewhere and hung. For a loopback address, and for the local
+instance, Ray runs as it does on one machine: every address on 127.0.0.1.
+"""
+
+import ipaddress
+import socket
+
+import ray
+from ray._private import ray_constants
+
+
+class ClusterError(Exception):
+  """The cluster is not there, or it cannot place the workers."""
+
+
+def _is_loopback(host):
+  if host == 'localhost':
+    return True
+  try:
+    return ipaddress.ip_address(host).is_loopback
+  except ValueError:
+    return False
+
+
+def start(address, num_workers):
+  """Starts a local Ray on 127.0.0.1, or joins the cluster at `address` (host:port).
+
+  Raises:
+    ClusterError: if `address` is not host:port, nothing answers there, or
+      the cluster has fewer CPUs than `num_workers` (one each).
+  """
+  host = None
+  if address:
+    host, colon, port = address.rpartition(':')
+    if not colon or not host or not port.isdigit():
+      raise ClusterError(f'--ray_address must be host:port, got {address!r}')
+    try:  # Ray itself would retry for minutes.
+      socket.create_connection((host, int(port)), timeout=5).close()
+    except OSError as e:
+      raise ClusterError(f'no Ray cluster answers at {address} ({e.strerror or e}); '
+                         f'start one there with `ray start --head --port={port}`') from None
+  if host is None or _is_loopback(host):
+    ray_constants.ENABLE_RAY_CLUSTER = False  # Read by Ray when it resolves addresses.
+  ray.init(address=address, num_cpus=None if address else num_workers,
+           include_dashboard=False, log_to_driver=False, logging_level='ERROR')
+  cpus = ray.cluster_resources().get('CPU', 0)
+  if cpus < num_workers:
+    ray.shutdown()
+    raise ClusterError(f'{num_workers} workers need {num_workers} CPUs, one each; the '
+                       f'cluster at {address} has {cpus:g}')

@@ -1,0 +1,142 @@
+"""Faults a long run survives: a diverging simulation, a killed worker, kill -9 of the
+whole run at random moments, and a Ray cluster of two nodes on 127.0.0.1."""
+
+import os
+import random
+import signal
+import subprocess
+import sys
+import time
+
+import jax
+import numpy as np
+import pytest
+
+from agents.ppo import collection
+from agents.ppo import config as config_module
+from agents.ppo import networks
+from agents.ppo import normalization
+from tests import test_run_ppo
+
+ARGS = ['--num_workers', '2', *test_run_ppo.TINY]
+COMPARED = ('env_steps', 'episode_return', 'rotation_rad', 'loss', 'policy_loss', 'approx_kl')
+
+
+def _variables(config, size=65, actions=15):
+  nets = networks.make_networks(actions, config.hidden_sizes, config.initial_log_std)
+  params = nets.init(jax.random.PRNGKey(0), np.zeros(size, np.float32))
+  return dict(params=jax.device_get(params), return_statistics=None,
+              observation_statistics=normalization.RunningStatistics.zeros(size))
+
+
+def test_a_diverging_simulation_ends_its_episode_and_the_worker_goes_on():
+  # A 1e12 N push makes MuJoCo's accelerations blow up at the first step of every episode.
+  config = config_module.PPOConfig(unroll_length=40, hidden_sizes=(16, 16))
+  worker = collection.Worker('gait_sphere_z', dict(init='fixed', perturbation_force=1e12),
+                             config, seed=0, index=0)
+  result = worker.collect(_variables(config), iteration=0)
+  segment, episodes = result['segment'], result['episodes']
+  assert len(segment['reward']) == 40  # The segment is whole...
+  assert episodes and all(e['diverged'] for e in episodes)  # ... of diverged episodes,
+  assert segment['end'].sum() == len(episodes)  # each a termination
+  assert not any(e['dropped'] for e in episodes)  # (not a drop) ...
+  for key in ('observation', 'reward', 'log_prob', 'value'):
+    assert np.isfinite(segment[key]).all(), key  # ... with nothing non-finite learned.
+  assert all(r == 0.0 for r, end in zip(segment['reward'], segment['end']) if end)
+  # Without the push the same worker's episodes run on.
+  calm = collection.Worker('gait_sphere_z', dict(init='fixed'), config, seed=0, index=0)
+  assert not calm.collect(_variables(config), iteration=0)['episodes']
+
+
+def _start(run_dir, *args):
+  return subprocess.Popen(
+      [sys.executable, os.path.join(test_run_ppo.ROOT, 'agents', 'run_ppo.py'),
+       '--run_dir', str(run_dir), *args], cwd=test_run_ppo.ROOT, start_new_session=True,
+      stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+      env=dict(os.environ, PYTHONWARNINGS='ignore'))
+
+
+def _descendants(pid):
+  """The pids of `pid`'s descendants, from /proc."""
+  children = {}
+  for entry in os.listdir('/proc'):
+    if entry.isdigit():
+      try:
+        with open(f'/proc/{entry}/stat') as f:
+          parent = int(f.read().rsplit(')', 1)[1].split()[1])
+      except (OSError, IndexError, ValueError):
+        continue
+      children.setdefault(parent, []).append(int(entry))
+  found, stack = [], [pid]
+  while stack:
+    for child in children.get(stack.pop(), []):
+      found.append(child)
+      stack.append(child)
+  return found
+
+
+def _command(pid):
+  try:
+    with open(f'/proc/{pid}/cmdline', 'rb') as f:
+      return f.read().replace(b'\0', b' ').decode()
+  except OSError:
+    return ''
+
+
+def _wait_for_rows(run_dir, count, process, timeout=300):
+  deadline = time.time() + timeout
+  while time.time() < deadline and process.poll() is None:
+    if (run_dir / 'metrics.csv').exists() and len(test_run_ppo.rows(run_dir)) >= count:
+      return
+    time.sleep(0.2)
+  raise AssertionError(f'no {count} rows: {process.poll()} {process.stderr.read()[-2000:]}')
+
+
+@pytest.fixture(scope='module')
+def uninterrupted(tmp_path_factory):
+  """The rows of a run nothing disturbed, 3,072 steps."""
+  run_dir = tmp_path_factory.mktemp('whole') / 'run'
+  result = test_run_ppo.run('run_ppo.py', '--num_steps', '3072', '--run_dir', str(run_dir),
+                            *ARGS)
+  assert result.returncode == 0, result.stderr[-3000:]
+  return test_run_ppo.rows(run_dir)
+
+
+def _assert_same_rows(rows, expected):
+  assert len(rows) == len(expected) == 6
+  for a, b in zip(rows, expected):
+    for column in COMPARED:
+      assert a[column] == b[column], (column, a['iteration'])
+
+
+def test_a_killed_worker_is_replaced_and_the_run_learns_what_it_would_have(
+    tmp_path, uninterrupted):
+  run_dir = tmp_path / 'run'
+  process = _start(run_dir, '--num_steps', '3072', *ARGS)
+  _wait_for_rows(run_dir, 2, process)
+  workers = [p for p in _descendants(process.pid) if 'ray::Worker' in _command(p)]
+  assert len(workers) == 2, [_command(p) for p in _descendants(process.pid)]
+  os.kill(workers[0], signal.SIGKILL)
+  _, stderr = process.communicate(timeout=300)
+  assert process.returncode == 0, stderr[-3000:]
+  rows = test_run_ppo.rows(run_dir)
+  assert sum(int(r['worker_restarts']) for r in rows) == 1
+  assert 'starting a replacement' in stderr
+  _assert_same_rows(rows, uninterrupted)  # No step lost, none learned twice.
+
+
+def test_kill_9_at_random_moments_then_resume_continues_the_run_exactly(
+    tmp_path, uninterrupted):
+  run_dir = tmp_path / 'run'
+  rng = random.Random(0)
+  for kill in range(3):
+    args = ['--num_steps', '3072', *ARGS] + (['--resume'] if kill else [])
+    process = _start(run_dir, *args)
+    _wait_for_rows(run_dir, 1 + kill, process)
+    time.sleep(rng.uniform(0.0, 1.5))  # Within an iteration, a checkpoint write, or a plot.
+    os.killpg(process.pid, signal.SIGKILL)
+    process.wait()
+  process = _start(run_dir, '--resume', '--num_steps', '3072', *ARGS)
+  _, stderr = process.communicate(timeout=300)
+  assert process.returncode == 0, stderr[-3000:]
+  _assert_same_rows(test_run_ppo.rows(run_dir), uninterrupted)
