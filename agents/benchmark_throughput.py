@@ -38,6 +38,7 @@ from dmgait import suite
 _TASK = flags.DEFINE_string('task', 'gait_sphere_z', 'Task to collect on.')
 _ITERATIONS = flags.DEFINE_integer('iterations', 5, 'Timed iterations per setting.')
 _ROUNDS = flags.DEFINE_integer('rounds', 3, 'Times to measure 1 worker and then 2; the report gives the medians.', lower_bound=1)
+_TWO_NODES = flags.DEFINE_bool('two_nodes', False, 'Also time 2 workers on a Ray cluster of two one-CPU nodes on 127.0.0.1, in each round, against one node with both CPUs.')
 # PPO's flags, as in run_ppo.py: the update's cost grows with its passes and widths.
 config_module.define_flags(finger_shared=None)
 
@@ -78,9 +79,16 @@ def main(argv):
     cli.fail(e)
   sizes = builder_module.environment_sizes(probe, config)
   probe.close()
-  cluster.start(None, os.cpu_count())
-  rounds = [[measure(n, config, sizes) for n in (1, 2)]
-            for _ in range(_ROUNDS.value)]
+  rounds = []
+  for _ in range(_ROUNDS.value):
+    cluster.start(None, os.cpu_count())
+    rounds.append([measure(n, config, sizes) for n in (1, 2)])
+    ray.shutdown()
+    if _TWO_NODES.value:
+      with cluster.loopback_cluster(2) as address:
+        cluster.start(address, 2)
+        rounds[-1].append(measure(2, config, sizes))
+        ray.shutdown()
   one, two = ({key: statistics.median(r[n][key] for r in rounds) for key in rounds[0][n]}
               for n in (0, 1))
   print(f'{_TASK.value}, {os.cpu_count()} CPUs, {_ROUNDS.value} rounds of '
@@ -94,10 +102,14 @@ def main(argv):
           f'({m["update"]:.3g} s per iteration), workers idle {m["idle"]:.1%}')
   # The workers' own collecting time: how the actors scale, the learner aside.
   for label, key in (('', 'rate'), ('collecting: ', 'collecting')):
-    ratios = [two_r[key] / one_r[key] for one_r, two_r in rounds]
+    ratios = [r[1][key] / r[0][key] for r in rounds]
     print(f'  {label}2 workers / 1 worker = {statistics.median(ratios):.2f} '
           f'(rounds: {", ".join(f"{x:.2f}" for x in ratios)})')
-  ray.shutdown()
+  if _TWO_NODES.value:
+    for label, key in (('', 'rate'), ('collecting: ', 'collecting')):
+      ratios = [r[2][key] / r[1][key] for r in rounds]
+      print(f'  {label}2 workers on two 1-CPU nodes / on one 2-CPU node = '
+            f'{statistics.median(ratios):.2f} (rounds: {", ".join(f"{x:.2f}" for x in ratios)})')
 
 
 if __name__ == '__main__':

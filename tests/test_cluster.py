@@ -2,23 +2,16 @@
 one-line errors for a cluster that is not there or cannot place the workers."""
 
 import pytest
-from ray import cluster_utils
-from ray._private import ray_constants
 
+from agents.ppo import cluster
 from tests import test_run_ppo
 
 
 @pytest.fixture(scope='module')
 def two_nodes():
   """A Ray cluster of two nodes with one CPU each, on the loopback address."""
-  enabled = ray_constants.ENABLE_RAY_CLUSTER
-  ray_constants.ENABLE_RAY_CLUSTER = False  # Ray then keeps every address on 127.0.0.1.
-  cluster = cluster_utils.Cluster(
-      initialize_head=True, head_node_args=dict(num_cpus=1, include_dashboard=False))
-  cluster.add_node(num_cpus=1)
-  yield cluster.address
-  cluster.shutdown()
-  ray_constants.ENABLE_RAY_CLUSTER = enabled
+  with cluster.loopback_cluster(2) as address:
+    yield address
 
 
 def test_a_run_on_a_two_node_cluster_collects_on_both_and_checkpoints(tmp_path, two_nodes):

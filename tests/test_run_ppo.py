@@ -170,13 +170,15 @@ def test_bad_input_gives_one_line_errors(tmp_path):
                   'already holds a run')
 
 
-@pytest.mark.parametrize('policy_lag,task,rounds', [(0, 'gait_sphere_z', 2),
-                                                   (1, 'gait_cylinder_x', 1)])
-def test_the_throughput_benchmark_reports_both_settings_and_their_ratio(policy_lag, task, rounds):
+@pytest.mark.parametrize('policy_lag,task,rounds,two_nodes', [(0, 'gait_sphere_z', 2, False),
+                                                             (1, 'gait_cylinder_x', 1, True)])
+def test_the_throughput_benchmark_reports_both_settings_and_their_ratio(policy_lag, task, rounds,
+                                                                       two_nodes):
   result = run('benchmark_throughput.py', '--task', task, '--iterations', '1',
                '--rounds', str(rounds),
                '--unroll_length', '128', '--num_epochs', '2', '--num_minibatches', '2',
-               '--hidden_sizes', '32,32', '--policy_lag', str(policy_lag))
+               '--hidden_sizes', '32,32', '--policy_lag', str(policy_lag),
+               '--two_nodes' if two_nodes else '--notwo_nodes')
   assert result.returncode == 0, result.stderr[-3000:]
   out = result.stdout
   # The policy run_ppo.py would train on the task: finger-shared about z only.
@@ -201,6 +203,9 @@ def test_the_throughput_benchmark_reports_both_settings_and_their_ratio(policy_l
     assert ratio == pytest.approx(np.median(per_round), abs=0.01)
     if not label and rounds == 1:
       assert ratio == pytest.approx(rates[1] / rates[0], abs=0.01)
+  # Two nodes of one CPU each against one of two: the cluster path's cost.
+  nodes = re.findall(r'2 workers on two 1-CPU nodes / on one 2-CPU node = ([\d.]+)', out)
+  assert len(nodes) == (2 if two_nodes else 0) and all(float(x) > 0 for x in nodes)
 
 
 def test_the_benchmark_refuses_bad_input_with_one_line_errors():

@@ -6,10 +6,12 @@ cluster elsewhere and hung. For a loopback address, and for the local
 instance, Ray runs as it does on one machine: every address on 127.0.0.1.
 """
 
+import contextlib
 import ipaddress
 import socket
 
 import ray
+from ray import cluster_utils
 from ray._private import ray_constants
 
 
@@ -52,3 +54,19 @@ def start(address, num_workers):
     ray.shutdown()
     raise ClusterError(f'{num_workers} workers need {num_workers} CPUs, one each; the '
                        f'cluster at {address} has {cpus:g}')
+
+
+@contextlib.contextmanager
+def loopback_cluster(nodes, cpus_per_node=1):
+  """A Ray cluster of `nodes` nodes on 127.0.0.1, for tests and benchmarks; yields its address."""
+  enabled = ray_constants.ENABLE_RAY_CLUSTER
+  ray_constants.ENABLE_RAY_CLUSTER = False
+  nodes_cluster = cluster_utils.Cluster(
+      initialize_head=True, head_node_args=dict(num_cpus=cpus_per_node, include_dashboard=False))
+  try:
+    for _ in range(nodes - 1):
+      nodes_cluster.add_node(num_cpus=cpus_per_node)
+    yield nodes_cluster.address
+  finally:
+    nodes_cluster.shutdown()
+    ray_constants.ENABLE_RAY_CLUSTER = enabled
