@@ -19,16 +19,14 @@ import statistics
 import sys
 import time
 
-os.environ.setdefault('MUJOCO_GL', 'osmesa')
-os.environ.setdefault('XLA_FLAGS', '--xla_cpu_multi_thread_eigen=false '
-                      'intra_op_parallelism_threads=1')
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent.parent))
 
+# First: it sets the process's defaults for MuJoCo and JAX.
+from agents import cli  # pylint: disable=g-import-not-at-top,g-bad-import-order
 from absl import app  # pylint: disable=g-import-not-at-top
 from absl import flags
 import ray
 
-from agents import cli
 from agents.ppo import builder as builder_module
 from agents.ppo import cluster
 from agents.ppo import config as config_module

@@ -13,18 +13,17 @@ elsewhere on it: what a gait does and an in-grasp twist does not).
 """
 
 import json
-import os
 import pathlib
 import sys
 
-os.environ.setdefault('MUJOCO_GL', 'osmesa')
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent.parent))
 
+# First: it sets the process's defaults for MuJoCo and JAX.
+from agents import cli  # pylint: disable=g-import-not-at-top,g-bad-import-order
 from absl import app  # pylint: disable=g-import-not-at-top
 from absl import flags
 import numpy as np
 
-from agents import cli
 from agents.ppo import checkpoints
 from agents.ppo import evaluation
 from agents.ppo import loading

@@ -21,10 +21,11 @@ import sys
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent.parent))
 
+# First: it sets the process's defaults for MuJoCo and JAX.
+from agents import cli  # pylint: disable=g-import-not-at-top,g-bad-import-order
 from absl import app  # pylint: disable=g-import-not-at-top
 from absl import flags
 
-from agents import cli
 from agents.ppo import run_logs
 from dmgait import atomic
 from dmgait import objects

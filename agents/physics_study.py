@@ -19,19 +19,18 @@ For each --setting (fields of `dmgait.task.PhysicsOptions`, such as
 """
 
 import json
-import os
 import pathlib
 import statistics
 import sys
 
-os.environ.setdefault('MUJOCO_GL', 'osmesa')
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent.parent))
 
+# First: it sets the process's defaults for MuJoCo and JAX.
+from agents import cli  # pylint: disable=g-import-not-at-top,g-bad-import-order
 from absl import app  # pylint: disable=g-import-not-at-top
 from absl import flags
 import numpy as np
 
-from agents import cli
 from agents.ppo import checkpoints
 from agents.ppo import collection
 from agents.ppo import evaluation

@@ -25,7 +25,7 @@ from dm_control import composer
 import mujoco
 import numpy as np
 
-from dmgait import environment
+from dmgait import environment as environment_module
 from dmgait import suite
 from dmgait import task as task_module
 
@@ -57,7 +57,7 @@ def time_steps(env, steps, seed):
       for _ in range(substeps):
         mujoco.mj_step(model, scratch)
     else:
-      environment.step_physics(model, scratch, substeps, stages_current)
+      environment_module.step_physics(model, scratch, substeps, stages_current)
     raw_seconds[i] = time.perf_counter() - start
   return env_seconds, raw_seconds
 
