@@ -17,22 +17,17 @@ class PPOConfig:
     num_minibatches: minibatches per pass; the batch is workers * unroll_length.
       10 passes of 8 minibatches take 80 Adam steps of 512 samples per
       4,096-step batch; with 4 of 4 (16 steps) PPO moved too little per sample
-      to find the regrasp in 5 M steps (docs/lab.md, "The 256-256 run, shipped
-      before it"). With the 64-64 networks these ten passes of 8 found the
-      gait with 2 seeds of 3, as often as the 256-256 networks with ten passes
-      of 32 (2 of 4), whose update took about a third of each iteration on 2
-      cores. Of the cheaper
-      updates tried, those with fewer passes (2 of 64; 5 of 16; eight of 8)
-      did not find the gait (docs/lab.md, "What a cheaper update costs", "Ten
-      passes of a network a quarter as wide", "Eight passes of the same
-      networks" and "Seed 1 of the ten passes").
+      to find the regrasp in 5 M steps. With the 64-64 networks these ten
+      passes of 8 found the gait with 2 seeds of 3, as often as the 256-256
+      networks with ten passes of 32 (2 of 4), at a sixth of the update's
+      cost; fewer passes (2 of 64, 5 of 16, 8 of 8) did not find it
+      (docs/lab.md, "The 10-pass update").
     policy_lag: updates by which the workers' policy trails the learner's. 0:
       the workers collect with the latest parameters, then idle while the
       learner updates. 1: they collect the next batch during the update, with
       the parameters from before it (`agents/ppo/collection.py`), so the
       learner's time no longer stops collection; each batch is one update old
-      when it is learned. It pays where the learner has cores of its own; on 2
-      cores the learner takes its core from the workers (docs/benchmarks.md).
+      when it is learned (docs/benchmarks.md has what it gains).
     learning_rate: Adam's step size.
     max_grad_norm: global gradient norm clipping.
     discount: gamma.
