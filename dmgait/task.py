@@ -140,7 +140,7 @@ class Gait(composer.Task):
                action_scale=ACTION_SCALE, perturbation_force=0.0,
                perturbation_rate=10.0, drop_penalty=0.0, log_observables=False,
                physics=None):
-    """Builds the task.
+    """Builds the task; `dmgait.suite.hand.TaskOptions` checks the options.
 
     Args:
       hand: a `dmgait.hand.Hand`.
@@ -160,18 +160,6 @@ class Gait(composer.Task):
       physics: `PhysicsOptions`, or a dict of some of their fields; None for
         `PHYSICS`.
     """
-    unknown = set(observations) - set(OBSERVATION_COMPONENTS)
-    if unknown or not observations:
-      raise ValueError(
-          f'Unknown or empty observations {sorted(unknown) or observations}; '
-          f'allowed: any non-empty subset of {", ".join(OBSERVATION_COMPONENTS)}.')
-    if drop_penalty < 0:
-      raise ValueError(f'drop_penalty must be >= 0, got {drop_penalty}.')
-    if not action_scale > 0:
-      raise ValueError(f'action_scale must be > 0 (rad per control step), got {action_scale}.')
-    if perturbation_force < 0 or perturbation_rate <= 0:
-      raise ValueError('perturbation_force must be >= 0 and perturbation_rate > 0, '
-                       f'got {perturbation_force} and {perturbation_rate}.')
     self._axis = unit_axis(axis)
     self._axis_components = tuple(self._axis.tolist())
     self._hand = hand

@@ -34,6 +34,12 @@ from dmgait import task as task_module
      r'action_scale must be > 0 \(rad per control step\), got 0.0'),
     (lambda: suite.load('hand', 'gait_sphere_z', task_kwargs={'action_scale': float('nan')}),
      'action_scale must be > 0'),
+    (lambda: suite.load('hand', 'gait_sphere_z', task_kwargs={'settle_time': 0}),
+     r'settle_time must be > 0 \(s\), got 0'),
+    (lambda: suite.load('hand', 'gait_sphere_z', task_kwargs={'sector': -1.0}),
+     r'sector must be > 0 \(rad\), got -1.0'),
+    (lambda: suite.load('hand', 'gait_sphere_z', task_kwargs={'physics': {'timestep': 0.003}}),
+     'physics timestep must divide the control step'),
 ])
 def test_bad_options_say_what_is_allowed(call, message):
   with pytest.raises(ValueError, match=message):

@@ -45,8 +45,6 @@ class StableGraspSampler(settled_grasps.SettledGrasps):
       cache_dir: where banks are kept; `grasp_bank.default_dir()` if None.
     """
     super().__init__(hand, obj, axis, settle_time)
-    if bank_size < 1:
-      raise ValueError(f'bank_size must be at least 1, got {bank_size}.')
     self._sampler = dict(
         bank_size=int(bank_size), min_contacts=int(min_contacts),
         annulus=[float(a) for a in annulus], sector=float(sector),

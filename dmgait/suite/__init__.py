@@ -6,7 +6,7 @@
 
 import inspect
 
-from dmgait.suite import hand
+from dmgait.suite import hand  # pylint: disable=unused-import  # Found by locals() below.
 
 _DOMAINS = {name: module for name, module in locals().items()
             if inspect.ismodule(module) and hasattr(module, 'SUITE')}
@@ -24,14 +24,13 @@ def load(domain_name, task_name, task_kwargs=None, environment_kwargs=None):
   Args:
     domain_name: a domain name (`hand`).
     task_name: a task of that domain, such as `gait_cube_z`.
-    task_kwargs: optional task settings: `init`, `observations`, `noise`,
-      `perturbation_force`, `perturbation_rate`, `action_scale`,
-      `log_observables`, `random` (the seed), and for SGS `bank_size`,
-      `cache_dir`, `settle_time`. See `dmgait.suite.hand.gait`.
+    task_kwargs: optional task settings, the fields of
+      `dmgait.suite.hand.TaskOptions` (`init`, `observations`, `noise`,
+      `random` for the seed, ...).
     environment_kwargs: optional keyword arguments of the composer Environment.
 
   Raises:
-    ValueError: an unknown domain, task or option.
+    ValueError: an unknown domain, task or option, or a bad value.
   """
   if domain_name not in _DOMAINS:
     raise ValueError(f'Unknown domain {domain_name!r}; allowed: {", ".join(_DOMAINS)}.')
@@ -39,9 +38,4 @@ def load(domain_name, task_name, task_kwargs=None, environment_kwargs=None):
   if task_name not in tasks:
     raise ValueError(f'Unknown task {task_name!r} of domain {domain_name!r}; '
                      f'allowed: {", ".join(sorted(tasks))}.')
-  task_kwargs = dict(task_kwargs or {})
-  unknown = set(task_kwargs) - set(hand.TASK_OPTIONS)
-  if unknown:
-    raise ValueError(f'Unknown task_kwargs {sorted(unknown)}; allowed: '
-                     f'{", ".join(hand.TASK_OPTIONS)}.')
-  return tasks[task_name](environment_kwargs=environment_kwargs, **task_kwargs)
+  return tasks[task_name](environment_kwargs=environment_kwargs, **dict(task_kwargs or {}))

@@ -1,6 +1,7 @@
 """The `hand` domain: finger-gaiting tasks for every object and axis of the hand."""
 
 import collections
+import dataclasses
 
 from dm_control.utils import containers
 import numpy as np
@@ -17,22 +18,14 @@ AXES = collections.OrderedDict(
     x=(1.0, 0.0, 0.0), y=(0.0, 1.0, 0.0), z=(0.0, 0.0, 1.0))
 INITIALIZERS = ('sgs', 'fixed')
 NOISE_KEYS = ('q', 'q_d', 'c', 't_n')
-_SGS_OPTIONS = ('bank_size', 'cache_dir', 'settle_time', 'sector')
-TASK_OPTIONS = ('init', 'observations', 'noise', 'perturbation_force',
-                'perturbation_rate', 'drop_penalty', 'action_scale',
-                'log_observables', 'random', 'physics') + _SGS_OPTIONS
+_SGS_ONLY = ('bank_size', 'cache_dir', 'sector')  # Options of the sampler alone.
 
 
-def gait(shape, axis, init='sgs', observations=tuple(task_module.OBSERVATION_COMPONENTS),
-         noise=None, perturbation_force=0.0, perturbation_rate=10.0,
-         drop_penalty=0.0, action_scale=task_module.ACTION_SCALE,
-         log_observables=False, random=None, physics=None,
-         environment_kwargs=None, **sgs_options):
-  """Builds the environment that turns `shape` about `axis` (any unit 3-vector).
+@dataclasses.dataclass(frozen=True)
+class TaskOptions:
+  """Every option of a hand task (`suite.load`'s `task_kwargs`), checked here.
 
-  Args:
-    shape: one of `objects.SHAPES`.
-    axis: the rotation axis k in the hand frame.
+  Attributes:
     init: 'sgs' (Stable Grasp Sampling) or 'fixed' (all five fingertips).
     observations: the components of eq. 1 the policy sees, a non-empty subset
       of q, q_d, c, t_n, n_hat.
@@ -40,52 +33,122 @@ def gait(shape, axis, init='sgs', observations=tuple(task_module.OBSERVATION_COM
       t_n (relative) as keys and Gaussian standard deviations as values.
     perturbation_force: random force on the object (N); 0 for none.
     perturbation_rate: how often the force is redrawn (Hz).
-    drop_penalty: subtracted from the reward of the step that drops the object;
-      0 (the default) is the paper's eq. 2.
+    drop_penalty: subtracted from the reward of the step that drops the
+      object; 0 is the paper's eq. 2, and a positive penalty removes its
+      incentive to end an episode early (docs/lab.md).
     action_scale: set-point change (rad) per control step at action 1.
     log_observables: add the reward's inputs and the object's state to the
-      observation, for logging.
+      observation, for logging (the policy must not read them).
     random: seed or `np.random.RandomState` of every episode's random choices.
     physics: the step and solver settings, `task.PhysicsOptions` or a dict of
       some of their fields; None for the default, `task.PHYSICS`.
+    settle_time: how long (s) a grasp settles before it is kept; None for
+      the initializer's default.
+    bank_size: with sgs, how many grasps the bank holds.
+    cache_dir: with sgs, where banks are kept.
+    sector: with sgs, the width (rad) of each finger's sector of the annulus.
+  """
+  init: str = 'sgs'
+  observations: tuple = tuple(task_module.OBSERVATION_COMPONENTS)
+  noise: dict = dataclasses.field(default_factory=dict)
+  perturbation_force: float = 0.0
+  perturbation_rate: float = 10.0
+  drop_penalty: float = 0.0
+  action_scale: float = task_module.ACTION_SCALE
+  log_observables: bool = False
+  random: object = None
+  physics: object = None
+  settle_time: float = None
+  bank_size: int = None
+  cache_dir: str = None
+  sector: float = None
+
+  @classmethod
+  def of(cls, task_kwargs):
+    """The options of `task_kwargs`; ValueError names any unknown ones."""
+    names = [field.name for field in dataclasses.fields(cls)]
+    unknown = set(task_kwargs) - set(names)
+    if unknown:
+      raise ValueError(f'Unknown task_kwargs {sorted(unknown)}; allowed: {", ".join(names)}.')
+    return cls(**task_kwargs)
+
+  def __post_init__(self):
+    if self.init not in INITIALIZERS:
+      raise ValueError(f'Unknown init {self.init!r}; allowed: {", ".join(INITIALIZERS)}.')
+    observations = ((self.observations,) if isinstance(self.observations, str)
+                    else tuple(self.observations))
+    object.__setattr__(self, 'observations', observations)
+    unknown = set(observations) - set(task_module.OBSERVATION_COMPONENTS)
+    if unknown or not observations:
+      raise ValueError(
+          f'Unknown or empty observations {sorted(unknown) or observations}; allowed: any '
+          f'non-empty subset of {", ".join(task_module.OBSERVATION_COMPONENTS)}.')
+    noise = dict(self.noise or {})
+    object.__setattr__(self, 'noise', noise)
+    unknown = set(noise) - set(NOISE_KEYS)
+    if unknown:
+      raise ValueError(f'Unknown noise {sorted(unknown)}; allowed: {", ".join(NOISE_KEYS)}.')
+    if any(not np.isfinite(v) or v < 0 for v in noise.values()):
+      raise ValueError(f'Noise scales must be finite and >= 0, got {noise}.')
+    if not self.drop_penalty >= 0:
+      raise ValueError(f'drop_penalty must be >= 0, got {self.drop_penalty}.')
+    if not self.action_scale > 0:
+      raise ValueError(f'action_scale must be > 0 (rad per control step), '
+                       f'got {self.action_scale}.')
+    if not (self.perturbation_force >= 0 and self.perturbation_rate > 0):
+      raise ValueError('perturbation_force must be >= 0 and perturbation_rate > 0, '
+                       f'got {self.perturbation_force} and {self.perturbation_rate}.')
+    if self.settle_time is not None and not self.settle_time > 0:
+      raise ValueError(f'settle_time must be > 0 (s), got {self.settle_time}.')
+    sgs_only = [name for name in _SGS_ONLY if getattr(self, name) is not None]
+    if self.init == 'fixed' and sgs_only:
+      raise ValueError(f'{", ".join(sgs_only)}: not options for init=\'fixed\', which '
+                       'takes settle_time only (bank_size, cache_dir and sector are SGS\'s).')
+    if self.bank_size is not None and self.bank_size < 1:
+      raise ValueError(f'bank_size must be at least 1, got {self.bank_size}.')
+    if self.sector is not None and not self.sector > 0:
+      raise ValueError(f'sector must be > 0 (rad), got {self.sector}.')
+    object.__setattr__(self, 'physics', task_module.PhysicsOptions.of(self.physics))
+
+
+TASK_OPTIONS = tuple(field.name for field in dataclasses.fields(TaskOptions))
+
+
+def gait(shape, axis, environment_kwargs=None, **task_kwargs):
+  """Builds the environment that turns `shape` about `axis` (any unit 3-vector).
+
+  Args:
+    shape: one of `objects.SHAPES`.
+    axis: the rotation axis k in the hand frame.
     environment_kwargs: keyword arguments of `composer.Environment`.
-    **sgs_options: `bank_size`, `cache_dir`, `settle_time`, `sector` of the
-      sampler (`initializers.StableGraspSampler`).
+    **task_kwargs: the fields of `TaskOptions`.
 
   Returns:
     A `dmgait.environment.Environment`.
+
+  Raises:
+    ValueError: an unknown option or a bad value, saying what is allowed.
   """
-  if init not in INITIALIZERS:
-    raise ValueError(f'Unknown init {init!r}; allowed: {", ".join(INITIALIZERS)}.')
-  noise = dict(noise or {})
-  unknown = set(noise) - set(NOISE_KEYS)
-  if unknown:
-    raise ValueError(f'Unknown noise {sorted(unknown)}; allowed: {", ".join(NOISE_KEYS)}.')
-  if any(not np.isfinite(v) or v < 0 for v in noise.values()):
-    raise ValueError(f'Noise scales must be finite and >= 0, got {noise}.')
-  unknown = set(sgs_options) - set(_SGS_OPTIONS)
-  if unknown or (init == 'fixed' and set(sgs_options) - {'settle_time'}):
-    raise ValueError(
-        f'Unknown task options {sorted(unknown or sgs_options)} for init={init!r}; '
-        f'allowed: {", ".join(TASK_OPTIONS)} (bank_size, cache_dir and sector with sgs).')
-  if isinstance(observations, str):
-    observations = (observations,)
+  options = TaskOptions.of(task_kwargs)
+  noise = options.noise
   hand = hand_module.Hand(
       joint_position_noise=noise.get('q', 0.0),
       joint_setpoint_noise=noise.get('q_d', 0.0),
       contact_position_noise=noise.get('c', 0.0),
       contact_force_noise=noise.get('t_n', 0.0))
   obj = objects.Object(shape)
-  if init == 'sgs':
-    initializer = initializers.StableGraspSampler(hand, obj, axis, **sgs_options)
+  given = {name: getattr(options, name) for name in ('settle_time',) + _SGS_ONLY
+           if getattr(options, name) is not None}
+  if options.init == 'sgs':
+    initializer = initializers.StableGraspSampler(hand, obj, axis, **given)
   else:
-    initializer = initializers.FixedGrasp(hand, obj, axis, **sgs_options)
+    initializer = initializers.FixedGrasp(hand, obj, axis, **given)
   task = task_module.Gait(
-      hand, obj, axis, initializer, observations=tuple(observations),
-      action_scale=action_scale, perturbation_force=perturbation_force,
-      perturbation_rate=perturbation_rate, drop_penalty=drop_penalty,
-      log_observables=log_observables, physics=physics)
-  kwargs = dict(time_limit=task_module.TIME_LIMIT, random_state=random,
+      hand, obj, axis, initializer, observations=options.observations,
+      action_scale=options.action_scale, perturbation_force=options.perturbation_force,
+      perturbation_rate=options.perturbation_rate, drop_penalty=options.drop_penalty,
+      log_observables=options.log_observables, physics=options.physics)
+  kwargs = dict(time_limit=task_module.TIME_LIMIT, random_state=options.random,
                 strip_singleton_obs_buffer_dim=True,
                 recompile_mjcf_every_episode=False)
   kwargs.update(environment_kwargs or {})
