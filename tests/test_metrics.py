@@ -8,13 +8,13 @@ import pytest
 from dmgait import metrics
 
 
-def _spinning(make_env, rate, damping_time=None):
-  """The sphere alone (no contacts, no gravity) spun about the hand's z axis at `rate`.
+def _spinning(make_env, rate, damping_time=None, task='gait_sphere_z', about=(0.0, 0.0, 1.0)):
+  """The object alone (no contacts, no gravity) spun about `about` (hand frame) at `rate`.
 
   With `damping_time` tau the free joint's rotation is damped, so the spin
   decays as exp(-t / tau).
   """
-  env = metrics.PhysicalMetrics(make_env('gait_sphere_z', init='fixed'))
+  env = metrics.PhysicalMetrics(make_env(task, init='fixed'))
   env.reset()
   physics = env.physics
   physics.model.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
@@ -26,8 +26,8 @@ def _spinning(make_env, rate, damping_time=None):
     physics.model.dof_damping[rotation] = physics.model.body_inertia[body] / damping_time
   physics.data.qvel[:] = 0.0
   # A free joint's angular velocity is in the body frame.
-  physics.data.qvel[rotation] = physics.data.xmat[body].reshape(3, 3).T @ np.array(
-      [0.0, 0.0, rate])
+  physics.data.qvel[rotation] = physics.data.xmat[body].reshape(3, 3).T @ (
+      rate * np.asarray(about))
   return env
 
 
@@ -43,6 +43,20 @@ def test_a_freely_spinning_object_turns_rate_times_time(make_env, rate):
   assert summary['rotation_marks'] == [pytest.approx(rate * 5.0, rel=1e-3)]
   assert summary['contacts'][0] == steps  # Nothing touches it.
   assert summary['rotation_fingertips_rad'] == 0.0  # So no fingertip turned it.
+
+
+@pytest.mark.parametrize('task,about,counted', [
+    ('gait_cylinder_x', (1.0, 0.0, 0.0), 1.0),  # Pivoting is measured about x ...
+    ('gait_cylinder_x', (0.0, 0.0, 1.0), 0.0),  # ... not about z,
+    ('gait_cube_z', (1.0, 0.0, 0.0), 0.0),  # and a z task counts no turn about x.
+    ('gait_cube_z', (0.6, 0.0, 0.8), 0.8)])  # A tilted spin counts its part along k.
+def test_the_turn_is_measured_about_the_tasks_own_axis(make_env, task, about, counted):
+  rate, steps = 0.8, 60  # 3 s.
+  env = _spinning(make_env, rate, task=task, about=about)
+  for _ in range(steps):
+    env.step(np.zeros(15))
+  assert env.summary()['rotation_rad'] == pytest.approx(
+      counted * rate * steps * env.control_timestep(), rel=2e-3, abs=2e-3)
 
 
 def test_the_turn_is_counted_from_orientations_when_the_spin_changes_within_a_step(make_env):
