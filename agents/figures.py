@@ -36,7 +36,6 @@ _AXES = (('z', 'finger-gaiting about z'), ('x', 'finger-pivoting about x'))
 _INITS = (('', 'SGS', '-'), ('_fixed', 'fixed', '--'))
 
 
-
 def curve(rows, key):
   """(steps in millions, smoothed values) of a metrics column, empty rows left out."""
   kept = [r for r in rows if r.get(key) not in (None, '', 'nan')]
