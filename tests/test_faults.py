@@ -140,3 +140,17 @@ def test_kill_9_at_random_moments_then_resume_continues_the_run_exactly(
   _, stderr = process.communicate(timeout=300)
   assert process.returncode == 0, stderr[-3000:]
   _assert_same_rows(test_run_ppo.rows(run_dir), uninterrupted)
+
+
+def test_a_run_stopped_before_its_first_checkpoint_starts_again_on_resume(tmp_path):
+  run_dir = tmp_path / 'run'
+  args = ['--num_steps', '1024', '--num_workers', '1', *test_run_ppo.TINY]
+  assert test_run_ppo.run('run_ppo.py', '--run_dir', str(run_dir), *args).returncode == 0
+  expected = test_run_ppo.rows(run_dir)
+  for checkpoint in (run_dir / 'checkpoints').iterdir():  # As if killed before the first.
+    checkpoint.unlink()
+  result = test_run_ppo.run('run_ppo.py', '--run_dir', str(run_dir), '--resume', *args)
+  assert result.returncode == 0, result.stderr[-3000:]
+  rows = test_run_ppo.rows(run_dir)
+  assert [r['env_steps'] for r in rows] == [r['env_steps'] for r in expected]
+  assert [r['loss'] for r in rows] == [r['loss'] for r in expected]
