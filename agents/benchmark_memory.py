@@ -22,9 +22,9 @@ from absl import flags
 
 from agents.ppo import builder as builder_module
 from agents.ppo import cluster
-from agents.ppo import collection
 from agents.ppo import config as config_module
 from agents.ppo import fingers
+from agents.ppo import run_logs
 from dmgait import suite
 
 _TASK = flags.DEFINE_string('task', 'gait_sphere_z', 'Task to train on.')
@@ -61,7 +61,7 @@ def main(argv):
   for iteration in range(1, iterations + 1):
     learner.step()
     if iteration in marks:
-      sizes = (collection.resident_mb(), batches.worker_mb)
+      sizes = (run_logs.resident_mb(), batches.worker_mb)
       warm = warm or sizes
       print(f'  {iteration * batch_size:>9,} steps: learner {sizes[0]:7.1f}, '
             f'worker {sizes[1]:7.1f}')

@@ -8,9 +8,8 @@ finishes the first step from the position and velocity stages computed at
 the end of the last control step, `mj_step` runs the rest with sensors off,
 and one `mj_forward` evaluates the sensors at the new state. (The reset's
 forward runs with actuation off, so the first step of an episode is a whole
-`mj_step`.) So
-every reading (touch, contacts, the object's velocity, the joints) describes
-the end of the control step, as the policy and reward assume; the trajectory
+`mj_step`.) So every reading (touch, contacts, the object's velocity, the
+joints) describes the end of the control step, as the policy and reward assume; the trajectory
 is that of plain `mj_step` calls, bit for bit. Like dm_control's step, it
 needs `physics.forward()` after state is set by hand between steps. The
 Python cost per control step is paid once, and MuJoCo's warning counters are

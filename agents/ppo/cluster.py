@@ -47,7 +47,8 @@ def start(address, num_workers):
                          f'start one there with `ray start --head --port={port}`') from None
   if host is None or _is_loopback(host):
     ray_constants.ENABLE_RAY_CLUSTER = False  # Read by Ray when it resolves addresses.
-  ray.init(address=address, num_cpus=None if address else num_workers,
+  # 'local': a new instance even where another Ray runs on this machine.
+  ray.init(address=address or 'local', num_cpus=None if address else num_workers,
            include_dashboard=False, log_to_driver=False, logging_level='ERROR')
   cpus = ray.cluster_resources().get('CPU', 0)
   if cpus < num_workers:

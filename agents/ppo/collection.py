@@ -22,15 +22,10 @@ import numpy as np
 import ray
 
 from agents.ppo import acting
+from agents.ppo import run_logs
 from dmgait import metrics
 from dmgait import suite
 from dmgait import wrappers
-
-
-def resident_mb():
-  """This process's resident memory (MB), from /proc (Linux)."""
-  with open('/proc/self/statm') as f:
-    return int(f.read().split()[1]) * os.sysconf('SC_PAGE_SIZE') / 2**20
 
 
 def iteration_seed(seed, worker, iteration):
@@ -115,7 +110,7 @@ class Worker:
     segment = {k: np.asarray(v) for k, v in self._actor.segment.items()}
     return dict(segment=segment, episodes=episodes, seconds=time.time() - start,
                 node=ray.get_runtime_context().get_node_id() if ray.is_initialized() else None,
-                resident_mb=resident_mb())
+                resident_mb=run_logs.resident_mb())
 
 
 RemoteWorker = ray.remote(num_cpus=1)(Worker)

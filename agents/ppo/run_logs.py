@@ -3,12 +3,11 @@
 import csv
 import io
 import math
+import os
 import pathlib
 
 from acme.utils import loggers
 import numpy as np
-
-from agents.ppo import collection
 
 from dmgait import atomic
 
@@ -18,6 +17,12 @@ COLUMNS = (
     'episode_length', 'regrasps', 'loss', 'policy_loss', 'value_loss', 'entropy', 'approx_kl',
     'clip_fraction', 'collect_s', 'learn_s', 'divergences', 'worker_restarts', 'worker_nodes',
     'learner_mb', 'worker_mb')
+
+
+def resident_mb():
+  """This process's resident memory (MB), from /proc (Linux)."""
+  with open('/proc/self/statm') as f:
+    return int(f.read().split()[1]) * os.sysconf('SC_PAGE_SIZE') / 2**20
 
 
 def iteration_row(progress, batches, learner_metrics, batch_size, seconds):
@@ -31,7 +36,7 @@ def iteration_row(progress, batches, learner_metrics, batch_size, seconds):
       episode_length=mean('steps'), regrasps=mean('regrasps'), collect_s=batches.collect_s,
       learn_s=seconds - batches.wait_s, divergences=sum(e['diverged'] for e in episodes),
       worker_restarts=batches.restarts, worker_nodes=batches.nodes,
-      learner_mb=collection.resident_mb(), worker_mb=batches.worker_mb, **learner_metrics)
+      learner_mb=resident_mb(), worker_mb=batches.worker_mb, **learner_metrics)
 
 
 class MetricsCSV(loggers.Logger):
