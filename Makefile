@@ -3,7 +3,7 @@ VENV := .venv
 PYTHON := $(VENV)/bin/python
 export MUJOCO_GL ?= osmesa
 
-.PHONY: train render test benchmark grasp-report scripted-gait fig6
+.PHONY: train render test benchmark grasp-report scripted-gait fig6 fig7 fig8 fig9
 
 $(VENV)/.installed: setup.cfg constraints.txt
 	dpkg -s libosmesa6 >/dev/null 2>&1 || \
@@ -34,6 +34,7 @@ grasp-report: $(VENV)/.installed
 scripted-gait: $(VENV)/.installed
 	$(PYTHON) -m dmgait.scripted_gait --task gait_sphere_z
 
-# The paper's Fig. 6 from the committed runs: runs/figures/fig6.png and fig6.json.
-fig6: $(VENV)/.installed
-	$(PYTHON) agents/figures.py fig6
+# The paper's Figs. 6-9 from the committed runs: runs/figures/figN.png and figN.json
+# (fig7 and fig8 evaluate the z-axis policies, fig6 and fig9 read the runs' metrics).
+fig6 fig7 fig8 fig9: $(VENV)/.installed
+	$(PYTHON) agents/figures.py $@

@@ -26,7 +26,7 @@ import numpy as np
 
 from agents.ppo import checkpoints
 from agents.ppo import evaluation
-from agents.ppo import loading
+from dmgait import task as task_module
 
 _RUN = flags.DEFINE_string('run', None, 'Run directory written by run_ppo.py.')
 _CHECKPOINT = flags.DEFINE_string('checkpoint', None, 'A checkpoint file; default the run\'s latest.')
@@ -63,41 +63,21 @@ def main(argv):
   if not _RUN.value:
     cli.fail('--run is required: a run directory written by agents/run_ppo.py')
   try:
-    settings, config, saved = loading.load_run(_RUN.value, _CHECKPOINT.value)
-  except checkpoints.CheckpointError as e:
+    result, frames = evaluation.evaluate_run(
+        _RUN.value, _EPISODES.value, _SEED.value, task=_TASK.value,
+        checkpoint=_CHECKPOINT.value, init=_INIT.value, sgs_sector_deg=_SGS_SECTOR.value,
+        video_seconds=_VIDEO_SECONDS.value if _VIDEO.value else 0.0, camera=_CAMERA.value,
+        noise=parse_noise(_NOISE.value), perturbation_force=_PERTURBATION_FORCE.value,
+        perturbation_rate=_PERTURBATION_RATE.value)
+  except (checkpoints.CheckpointError, ValueError) as e:
     cli.fail(e)
-  from dmgait import metrics  # pylint: disable=g-import-not-at-top
-  from dmgait import suite  # pylint: disable=g-import-not-at-top
-  from agents.ppo import collection  # pylint: disable=g-import-not-at-top
-  task = _TASK.value or settings['task']
-  if _SGS_SECTOR.value is not None:
-    settings = dict(settings, sgs_sector_deg=_SGS_SECTOR.value)
-  task_kwargs = loading.task_kwargs(
-      settings, _INIT.value, noise=parse_noise(_NOISE.value),
-      perturbation_force=_PERTURBATION_FORCE.value,
-      perturbation_rate=_PERTURBATION_RATE.value, random=_SEED.value)
-  try:
-    env = metrics.PhysicalMetrics(suite.load(
-        'hand', task, task_kwargs=task_kwargs,
-        environment_kwargs=dict(raise_exception_on_physics_error=False)))
-  except ValueError as e:
-    cli.fail(e)
-  keys = collection.observation_keys(env)
-  actor = loading.greedy_actor(config, saved, keys, env.action_spec().shape[0])
-
-  episodes, frames = evaluation.rollouts(
-      env, actor, _EPISODES.value, _VIDEO_SECONDS.value if _VIDEO.value else 0.0, _CAMERA.value)
   if _VIDEO.value:
     import imageio  # pylint: disable=g-import-not-at-top
-    imageio.mimwrite(_VIDEO.value, frames, fps=round(1 / env.control_timestep()))
-  env.close()
-  result = dict(task=task, run=str(_RUN.value), checkpoint_iteration=int(saved['iteration']),
-                env_steps_trained=int(saved['env_steps']), **evaluation.report(episodes),
-                noise=task_kwargs['noise'], perturbation_force=_PERTURBATION_FORCE.value)
+    imageio.mimwrite(_VIDEO.value, frames, fps=round(1 / task_module.CONTROL_TIMESTEP))
   if _JSON.value:
     print(json.dumps(result))
     return
-  print(f'{task}: {len(episodes)} episodes of up to 30 s, policy of iteration '
+  print(f'{result["task"]}: {result["episodes"]} episodes of up to 30 s, policy of iteration '
         f'{result["checkpoint_iteration"]} ({result["env_steps_trained"]:,} steps)')
   print(f'  return (mean)               {result["return_mean"]:9.2f}')
   print(f'  radians turned (median)     {result["rotation_rad_median"]:9.2f}   '

@@ -1,6 +1,6 @@
 """The paper's figures, regenerated from the committed runs.
 
-    python agents/figures.py fig6
+    python agents/figures.py fig6|fig7|fig8|fig9
 
 fig6: learning curves of the axis policies, as the paper's Fig. 6: episode
 return (top) and radians turned per episode (bottom) against environment
@@ -11,11 +11,28 @@ every task of those axes that has them, and writes `runs/figures/fig6.png` and
 `fig6.json`: per run, the steps at which the smoothed training rotation first
 passed a full turn per episode (the "click"), and the final return and
 radians (the mean of the last 5 % of iterations).
+
+fig7: robustness, as the paper's Fig. 7: the z-axis policies of the cube and
+the sphere (`runs/gait_{cube,sphere}_z`, and `..._no_qd` trained without q_d)
+evaluated under white noise on q, c and t_n and a random force on the object,
+`--levels` levels from none to the paper's largest, `--episodes` a level.
+
+fig8: transfer, as the paper's Fig. 8: every z-axis policy
+(`runs/gait_<object>_z`, and `..._no_qd`) on every object; the transfer score
+R_ij / R_ii (mean return of the policy of object i on object j over its own),
+and the median radians.
+
+fig9: the observation ablations, as the paper's Fig. 9: the learning curves of
+`runs/ablations/<n>/` for the paper's twelve observation sets on the cube
+(`studies.ABLATIONS`), with the steps to the click and the final radians.
+
+Each writes `runs/figures/figN.png` and `figN.json` and prints a table.
 """
 
 import io
 import json
 import math
+import os
 import pathlib
 import sys
 
@@ -27,11 +44,16 @@ from absl import app  # pylint: disable=g-import-not-at-top
 from absl import flags
 
 from agents.ppo import run_logs
+from agents.ppo import studies
 from dmgait import atomic
 from dmgait import objects
 
 _RUNS = flags.DEFINE_string('runs', 'runs', 'Where the runs live, one directory per task.')
 _OUT = flags.DEFINE_string('out', 'runs/figures', 'Where the figure and its numbers go.')
+_EPISODES = flags.DEFINE_integer('episodes', 20, 'fig7, fig8: episodes per evaluation (a level, a cell).')
+_LEVELS = flags.DEFINE_integer('levels', 5, 'fig7: levels of each disturbance, from none to its largest.')
+_SEED = flags.DEFINE_integer('seed', 1000, 'fig7, fig8: seed of the evaluation episodes, the same for each.')
+_PROCESSES = flags.DEFINE_integer('processes', os.cpu_count(), 'fig7, fig8: evaluations run at once.')
 _AXES = (('z', 'finger-gaiting about z'), ('x', 'finger-pivoting about x'))
 _INITS = (('', 'SGS', '-'), ('_fixed', 'fixed', '--'))
 
@@ -55,11 +77,28 @@ def summary(rows):
               final_rotation_rad=sum(rotation[-tail:]) / tail if rotation else None)
 
 
-def fig6(runs, out):
-  """Draws Fig. 6 from whatever axis-policy runs `runs` holds; returns its numbers."""
+def _pyplot():
   import matplotlib  # pylint: disable=g-import-not-at-top
   matplotlib.use('Agg')
   from matplotlib import pyplot  # pylint: disable=g-import-not-at-top
+  return pyplot
+
+
+def _save(figure, numbers, out, name):
+  """Writes the figure and its numbers, atomically, as `out`/`name`.png and .json."""
+  from matplotlib import pyplot  # pylint: disable=g-import-not-at-top
+  figure.tight_layout()
+  buffer = io.BytesIO()
+  figure.savefig(buffer, format='png', dpi=100)
+  pyplot.close(figure)
+  out = pathlib.Path(out)
+  atomic.write_bytes(out / f'{name}.png', buffer.getvalue())
+  atomic.write_bytes(out / f'{name}.json', json.dumps(numbers, indent=2).encode())
+
+
+def fig6(runs, out):
+  """Draws Fig. 6 from whatever axis-policy runs `runs` holds; returns its numbers."""
+  pyplot = _pyplot()
   figure, panels = pyplot.subplots(2, len(_AXES), figsize=(12, 7), sharex=True, squeeze=False)
   colours = dict(zip(objects.SHAPES, pyplot.rcParams['axes.prop_cycle'].by_key()['color']))
   numbers = {}
@@ -92,26 +131,198 @@ def fig6(runs, out):
         panel.legend(fontsize=8, loc='upper left')
   if not numbers:
     cli.fail(f'no axis-policy runs in {runs}: expected runs/gait_<object>_<z|x>[_fixed]/metrics.csv')
-  figure.tight_layout()
-  buffer = io.BytesIO()
-  figure.savefig(buffer, format='png', dpi=100)
-  pyplot.close(figure)
-  out = pathlib.Path(out)
-  atomic.write_bytes(out / 'fig6.png', buffer.getvalue())
-  atomic.write_bytes(out / 'fig6.json', json.dumps(numbers, indent=2).encode())
+  _save(figure, numbers, out, 'fig6')
+  return numbers
+
+
+_FEEDBACK = (('', 'all feedback'), ('_no_qd', 'without q_d'))
+
+
+def _runs_of(runs, names):
+  """The names of `names` that are trained runs (a config.json and checkpoints) in `runs`."""
+  return [n for n in names if (pathlib.Path(runs) / n / 'config.json').is_file()]
+
+
+def fig7(runs, out, levels, episodes, seed, processes):
+  """Evaluates and draws Fig. 7 for the cube's and the sphere's z-axis runs; returns its numbers."""
+  names = _runs_of(runs, [f'gait_{shape}_z{suffix}' for shape in ('cube', 'sphere')
+                          for suffix, _ in _FEEDBACK])
+  if not names:
+    cli.fail(f'no z-axis runs of the cube or the sphere in {runs}: expected '
+             'gait_cube_z, gait_sphere_z (and gait_<object>_z_no_qd)')
+  if levels < 2:
+    cli.fail(f'--levels must be at least 2 (none and the largest), got {levels}')
+  by_path = studies.robustness([str(pathlib.Path(runs) / n) for n in names], levels,
+                               episodes, seed, processes)
+  numbers = dict(episodes=episodes, seed=seed, runs=dict(zip(names, by_path.values())))
+  pyplot = _pyplot()
+  rows = (('return_mean', 'average return'), ('rotation_rad_median', 'median radians / 30 s'),
+          ('drop_rate', 'drop rate'))
+  figure, panels = pyplot.subplots(len(rows), len(names), figsize=(3.6 * len(names) + 1, 8),
+                                   sharex=True, squeeze=False)
+  for column, name in enumerate(names):
+    for row, (key, label) in enumerate(rows):
+      panel = panels[row][column]
+      for disturbance, what, largest, unit in studies.DISTURBANCES:
+        sweep = numbers['runs'][name][disturbance]
+        panel.plot([level / largest for level in sweep['levels']], sweep[key], 'o-', ms=3,
+                   label=f'{what} (to {largest:g} {unit})')
+      panel.grid(alpha=0.3)
+      if column == 0:
+        panel.set_ylabel(label)
+    panels[0][column].set_title(name)
+    panels[-1][column].set_xlabel('disturbance / its largest level')
+  panels[0][0].legend(fontsize=7, loc='lower left')
+  _save(figure, numbers, out, 'fig7')
+  print(f'{"run":22s} {"disturbance":22s} median radians (drop rate) at each level')
+  for name in names:
+    for disturbance, what, largest, unit in studies.DISTURBANCES:
+      sweep = numbers['runs'][name][disturbance]
+      cells = '  '.join(f'{r:5.2f} ({d:.0%})' for r, d in
+                        zip(sweep['rotation_rad_median'], sweep['drop_rate']))
+      print(f'{name:22s} {what:22s} {cells}   (0 to {largest:g} {unit})')
+  return numbers
+
+
+def fig8(runs, out, episodes, seed, processes):
+  """Evaluates and draws Fig. 8: every z-axis policy on every object; returns its numbers."""
+  tasks = [f'gait_{shape}_z' for shape in objects.SHAPES]
+  numbers = dict(episodes=episodes, seed=seed, objects=list(objects.SHAPES), sets={})
+  for suffix, label in _FEEDBACK:
+    names = _runs_of(runs, [f'{task}{suffix}' for task in tasks])
+    results = studies.transfer([str(pathlib.Path(runs) / n) for n in names], tasks,
+                               episodes, seed, processes)
+    by_object = dict(zip([n[len('gait_'):-len(f'_z{suffix}')] for n in names], results.values()))
+    returns, radians, scores = [], [], []
+    for shape, task in zip(objects.SHAPES, tasks):
+      row = by_object.get(shape)
+      own = row[task]['return_mean'] if row else None
+      returns.append([row[t]['return_mean'] for t in tasks] if row else None)
+      radians.append([row[t]['rotation_rad_median'] for t in tasks] if row else None)
+      scores.append([row[t]['return_mean'] / own for t in tasks] if row and own > 0 else None)
+    numbers['sets'][label] = dict(runs=names, returns=returns, radians=radians,
+                                  transfer_scores=scores)
+  if not any(s['runs'] for s in numbers['sets'].values()):
+    cli.fail(f'no z-axis runs in {runs}: expected gait_<object>_z (and gait_<object>_z_no_qd)')
+  pyplot = _pyplot()
+  figure, panels = pyplot.subplots(2, len(_FEEDBACK), figsize=(11, 9.5), squeeze=False)
+  for column, (_, label) in enumerate(_FEEDBACK):
+    matrices = numbers['sets'][label]
+    for row, (key, title, vmax, cmap) in enumerate((
+        ('transfer_scores', 'transfer score R_ij / R_ii', 2.0, 'Greens'),
+        ('radians', 'median radians per 30 s', None, 'Blues'))):
+      values = [[math.nan] * len(tasks) if r is None else r for r in matrices[key]]
+      panel = panels[row][column]
+      panel.imshow(values, cmap=cmap, vmin=0.0, vmax=vmax)
+      for i, r in enumerate(values):
+        for j, v in enumerate(r):
+          panel.text(j, i, 'not trained' if math.isnan(v) and j == 2 else
+                     ('' if math.isnan(v) else f'{v:.2f}'), ha='center', va='center', fontsize=8)
+      panel.set_xticks(range(len(tasks)), objects.SHAPES, rotation=30)
+      panel.set_yticks(range(len(tasks)), objects.SHAPES)
+      panel.set_title(f'{title}, {label}', fontsize=10)
+      panel.set_xlabel('transferred to')
+      panel.set_ylabel('trained on')
+  _save(figure, numbers, out, 'fig8')
+  for label, matrices in numbers['sets'].items():
+    print(f'{label}: transfer score (median radians); rows trained on, columns evaluated on')
+    print(f'{"":14s}' + ''.join(f'{shape:>16s}' for shape in objects.SHAPES))
+    for shape, scores, radians in zip(objects.SHAPES, matrices['transfer_scores'],
+                                      matrices['radians']):
+      cells = ('not trained' if radians is None else ''.join(
+          f'{"-" if scores is None else format(score, ".2f"):>8s} ({r:5.2f})'
+          for score, r in zip(scores or [None] * len(radians), radians)))
+      print(f'{shape:14s}{cells}')
+  return numbers
+
+
+def ablation_command(number):
+  """The command that trains ablation `number` (the paper's #number)."""
+  return (f'python agents/run_ppo.py --task {studies.ABLATION_TASK} --observations '
+          f'{",".join(studies.ABLATIONS[number])} --num_steps {studies.ABLATION_STEPS} '
+          f'--run_dir runs/ablations/{number}')
+
+
+def fig9(runs, out):
+  """Draws Fig. 9 from `runs`/ablations/<n>/metrics.csv; returns its numbers."""
+  numbers = {}
+  for number, observations in studies.ABLATIONS.items():
+    run = pathlib.Path(runs) / 'ablations' / str(number)
+    if not (run / 'metrics.csv').is_file():
+      continue
+    try:
+      settings = json.loads((run / 'config.json').read_text())
+      trained, task = tuple(settings['observations']), settings['task']
+      rows = run_logs.read(run / 'metrics.csv')
+      numbers[number] = dict(observations=list(observations), curve=curve(rows, 'episode_return'),
+                             **summary(rows))
+    except (OSError, KeyError, ValueError) as e:
+      cli.fail(f'{run} is not a run of run_ppo.py ({e})')
+    if task != studies.ABLATION_TASK:
+      cli.fail(f'{run} trained on {task}, but the ablations are of {studies.ABLATION_TASK}')
+    if set(trained) != set(observations):
+      cli.fail(f'{run} trained with observations {",".join(trained)}, but ablation #{number} '
+               f'is {",".join(observations)}')
+  if not numbers:
+    cli.fail(f'no ablation runs in {runs}/ablations; train #1 with: {ablation_command(1)}')
+  pyplot = _pyplot()
+  components = ('q', 'q_d', 'c', 't_n', 'n_hat')
+  figure, panels = pyplot.subplots(3, 4, figsize=(12, 10), sharex=True, sharey=True)
+  for panel, (number, observations) in zip(panels.flat, studies.ABLATIONS.items()):
+    strip = panel.inset_axes([0.03, 0.82, 0.94, 0.14])
+    strip.set_xlim(0, len(components))
+    strip.set_ylim(0, 1)
+    strip.set_xticks([i + 0.5 for i in range(len(components))], components, fontsize=7)
+    strip.xaxis.tick_top()
+    strip.set_yticks([])
+    for i, component in enumerate(components):
+      strip.axvline(i, color='grey', lw=0.8)
+      if component in observations:
+        strip.plot(i + 0.5, 0.5, 'o', color='0.2', ms=6)
+    panel.set_title(f'#{number}', pad=18)
+    panel.grid(alpha=0.3)
+    if number in numbers:
+      panel.plot(*numbers[number]['curve'])
+    else:
+      panel.text(0.5, 0.4, 'not trained', ha='center', transform=panel.transAxes)
+  for panel in panels[:, 0]:
+    panel.set_ylabel('average return')
+  for panel in panels[-1]:
+    panel.set_xlabel('million steps')
+  for n in numbers.values():
+    del n['curve']
+  _save(figure, numbers, out, 'fig9')
+  print(f'{"#":>3s} {"observations":24s} {"steps":>8s} {"click at":>9s} {"return":>7s} {"rad":>6s}')
+  for number, observations in studies.ABLATIONS.items():
+    n = numbers.get(number)
+    if n is None:
+      print(f'{number:3d} {",".join(observations):24s} not trained: {ablation_command(number)}')
+      continue
+    click = '-' if n['steps_to_click'] is None else f'{n["steps_to_click"] / 1e6:.2f} M'
+    print(f'{number:3d} {",".join(observations):24s} {n["env_steps"] / 1e6:6.2f} M {click:>9s} '
+          f'{n["final_return"]:7.1f} {n["final_rotation_rad"]:6.2f}')
   return numbers
 
 
 def main(argv):
-  if len(argv) != 2 or argv[1] not in ('fig6',):
-    cli.fail('usage: python agents/figures.py fig6')
-  numbers = fig6(_RUNS.value, _OUT.value)
-  print(f'{"run":28s} {"steps":>10s} {"click at":>10s} {"return":>8s} {"rad":>6s}')
-  for name, n in numbers.items():
-    click = '-' if n['steps_to_click'] is None else f'{n["steps_to_click"] / 1e6:.2f} M'
-    print(f'{name:28s} {n["env_steps"] / 1e6:8.2f} M {click:>10s} '
-          f'{n["final_return"]:8.1f} {n["final_rotation_rad"]:6.2f}')
-  print(f'wrote {_OUT.value}/fig6.png and fig6.json')
+  commands = ('fig6', 'fig7', 'fig8', 'fig9')
+  if len(argv) != 2 or argv[1] not in commands:
+    cli.fail(f'usage: python agents/figures.py {"|".join(commands)}')
+  name = argv[1]
+  if name == 'fig6':
+    numbers = fig6(_RUNS.value, _OUT.value)
+    print(f'{"run":28s} {"steps":>10s} {"click at":>10s} {"return":>8s} {"rad":>6s}')
+    for run, n in numbers.items():
+      click = '-' if n['steps_to_click'] is None else f'{n["steps_to_click"] / 1e6:.2f} M'
+      print(f'{run:28s} {n["env_steps"] / 1e6:8.2f} M {click:>10s} '
+            f'{n["final_return"]:8.1f} {n["final_rotation_rad"]:6.2f}')
+  elif name == 'fig7':
+    fig7(_RUNS.value, _OUT.value, _LEVELS.value, _EPISODES.value, _SEED.value, _PROCESSES.value)
+  elif name == 'fig8':
+    fig8(_RUNS.value, _OUT.value, _EPISODES.value, _SEED.value, _PROCESSES.value)
+  else:
+    fig9(_RUNS.value, _OUT.value)
+  print(f'wrote {_OUT.value}/{name}.png and {name}.json')
 
 
 if __name__ == '__main__':

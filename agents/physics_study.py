@@ -32,7 +32,6 @@ from absl import flags
 import numpy as np
 
 from agents.ppo import checkpoints
-from agents.ppo import collection
 from agents.ppo import evaluation
 from agents.ppo import loading
 from dmgait import atomic
@@ -116,17 +115,12 @@ def touch(options):
   return ratios
 
 
-def policy(options, settings, config, saved):
+def policy(options, run_settings):
   """The run's greedy policy over `--episodes` SGS episodes at this setting."""
-  kwargs = loading.task_kwargs(settings, physics=options, random=1000)
-  if kwargs['init'] == 'sgs':
+  kwargs = dict(physics=options)
+  if run_settings['init'] == 'sgs':
     kwargs['bank_size'] = _BANK_SIZE.value
-  env = metrics.PhysicalMetrics(suite.load('hand', settings['task'], task_kwargs=kwargs))
-  actor = loading.greedy_actor(config, saved, collection.observation_keys(env),
-                               env.action_spec().shape[0])
-  episodes, _ = evaluation.rollouts(env, actor, _EPISODES.value)
-  env.close()
-  result = evaluation.report(episodes)
+  result, _ = evaluation.evaluate_run(_RUN.value, _EPISODES.value, 1000, **kwargs)
   return {k: result[k] for k in ('rotation_rad_median', 'rotation_rad_mean', 'drop_rate',
                                  'regrasps_median')}
 
@@ -135,7 +129,7 @@ def main(argv):
   del argv  # Unused.
   try:
     settings_list = [task_module.parse_physics(text) for text in _SETTINGS.value]
-    run_settings, config, saved = loading.load_run(_RUN.value)
+    run_settings, _, _ = loading.load_run(_RUN.value)
   except (ValueError, checkpoints.CheckpointError) as e:
     cli.fail(e)
   names = [','.join(f'{k}={v}' for k, v in s.items()) or 'default' for s in settings_list]
@@ -151,7 +145,7 @@ def main(argv):
     measurements = [(f'grasps_{shape}', grasps, (shape,)) for shape in ('sphere', 'cube')]
     measurements += [(f'gait_{shape}', gait, (shape,)) for shape in ('sphere', 'cylinder')]
     measurements += [('touch_force_ratio', touch, ()),
-                     ('policy', policy, (run_settings, config, saved))]
+                     ('policy', policy, (run_settings,))]
     for key, measure, args in measurements:
       try:
         result[key] = measure(options, *args)

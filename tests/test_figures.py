@@ -43,3 +43,77 @@ def test_fig6_without_runs_is_a_one_line_error(tmp_path):
   assert result.stderr.strip().startswith('error: no axis-policy runs')
   assert 'Traceback' not in result.stderr
   assert _figures('fig5').returncode == 2
+
+
+def _linked_runs(tmp_path, *names):
+  runs = tmp_path / 'runs'
+  runs.mkdir()
+  for name in names:
+    os.symlink(os.path.join(ROOT, 'runs', name), runs / name)
+  return runs
+
+
+def test_fig7_and_fig8_evaluate_the_shipped_policy_as_evaluate_does(tmp_path):
+  runs = _linked_runs(tmp_path, 'gait_sphere_z')
+  out = tmp_path / 'figures'
+  result = _figures('fig7', '--runs', str(runs), '--out', str(out), '--levels', '2',
+                    '--episodes', '1', '--processes', '1')
+  assert result.returncode == 0, result.stderr[-2000:]
+  robustness = json.loads((out / 'fig7.json').read_text())['runs']['gait_sphere_z']
+  assert set(robustness) == {'q', 'c', 't_n', 'f_obj'}
+  undisturbed = {sweep['rotation_rad_median'][0] for sweep in robustness.values()}
+  assert len(undisturbed) == 1  # Every sweep starts from the same undisturbed evaluation.
+  assert robustness['q']['levels'] == [0.0, 0.1]
+  assert robustness['c']['levels'] == [0.0, 0.01]
+  # 10 mm of contact noise and a 2 N push are felt: the policy turns less.
+  for name in ('c', 'f_obj'):
+    assert robustness[name]['rotation_rad_median'][1] < robustness[name]['rotation_rad_median'][0]
+  evaluated = subprocess.run(
+      [sys.executable, os.path.join(ROOT, 'agents', 'evaluate.py'), '--run',
+       str(runs / 'gait_sphere_z'), '--episodes', '1', '--json'],
+      capture_output=True, text=True, cwd=ROOT, env=dict(os.environ, PYTHONWARNINGS='ignore'))
+  assert evaluated.returncode == 0, evaluated.stderr[-2000:]
+  assert json.loads(evaluated.stdout)['rotation_rad_median'] == undisturbed.pop()
+  assert (out / 'fig7.png').stat().st_size > 10000
+
+  result = _figures('fig8', '--runs', str(runs), '--out', str(out), '--episodes', '1',
+                    '--processes', '2')
+  assert result.returncode == 0, result.stderr[-2000:]
+  transfer = json.loads((out / 'fig8.json').read_text())
+  assert transfer['objects'][0] == 'sphere'
+  trained = transfer['sets']['all feedback']
+  assert trained['runs'] == ['gait_sphere_z']
+  assert trained['transfer_scores'][0][0] == 1.0
+  assert trained['radians'][0][0] == robustness['q']['rotation_rad_median'][0]
+  assert trained['returns'][1:] == [None] * 4  # No policy of the other objects.
+  assert transfer['sets']['without q_d']['runs'] == []
+  assert 'not trained' in result.stdout
+
+
+def test_fig9_draws_each_ablation_and_checks_what_it_saw(tmp_path):
+  ablation = tmp_path / 'runs' / 'ablations' / '1'
+  ablation.mkdir(parents=True)
+  shutil.copy(os.path.join(ROOT, 'runs', 'gait_sphere_z', 'metrics.csv'), ablation)
+  settings = json.loads(open(os.path.join(ROOT, 'runs', 'gait_sphere_z', 'config.json')).read())
+  (ablation / 'config.json').write_text(json.dumps(dict(settings, task='gait_cube_z')))
+  out = tmp_path / 'figures'
+  result = _figures('fig9', '--runs', str(tmp_path / 'runs'), '--out', str(out))
+  assert result.returncode == 0, result.stderr[-2000:]
+  numbers = json.loads((out / 'fig9.json').read_text())
+  assert set(numbers) == {'1'}
+  assert numbers['1']['steps_to_click'] is not None
+  # The ablations not trained are named with the command that trains them.
+  assert '--observations q,c,n_hat --num_steps 7000000 --run_dir runs/ablations/7' in result.stdout
+  (ablation / 'config.json').write_text(json.dumps(dict(settings, task='gait_cube_z',
+                                                        observations=['q', 'q_d'])))
+  result = _figures('fig9', '--runs', str(tmp_path / 'runs'), '--out', str(out))
+  assert result.returncode == 2
+  assert 'trained with observations q,q_d, but ablation #1 is' in result.stderr
+  result = _figures('fig9', '--runs', str(tmp_path / 'empty'), '--out', str(out))
+  assert result.returncode == 2 and 'no ablation runs' in result.stderr
+
+
+def test_fig7_without_runs_is_a_one_line_error(tmp_path):
+  result = _figures('fig7', '--runs', str(tmp_path))
+  assert result.returncode == 2
+  assert result.stderr.strip().startswith('error: no z-axis runs of the cube or the sphere')

@@ -2,6 +2,7 @@
 
 import numpy as np
 
+from agents.ppo import loading
 from dmgait import frames as frames_module
 from dmgait import metrics
 from dmgait import task as task_module
@@ -54,3 +55,39 @@ def report(episodes):
       contacts_histogram=(contacts / max(contacts.sum(), 1)).round(4).tolist(),
       regrasps_median=float(np.median(regrasps)), regrasps_mean=float(np.mean(regrasps)),
       divergences=sum(e['diverged'] for e in episodes))
+
+
+def evaluate_run(run_dir, episodes, seed, task=None, checkpoint=None, init=None,
+                 sgs_sector_deg=None, video_seconds=0.0, camera='close', **task_overrides):
+  """Evaluates a run's greedy policy on its task, or on `task` (another object or axis).
+
+  `task_overrides` are task options beyond the run's own (noise,
+  perturbation_force, perturbation_rate). Returns (result, frames): `report`'s
+  numbers with what was evaluated, and the first episode's frames.
+
+  Raises:
+    checkpoints.CheckpointError: the run or its checkpoint is missing or corrupt.
+    ValueError: the task or an option is not one the suite allows.
+  """
+  settings, config, saved = loading.load_run(run_dir, checkpoint)
+  # Here, not at the top: the figures import this module without loading MuJoCo or Ray.
+  from dmgait import suite  # pylint: disable=g-import-not-at-top
+  from agents.ppo import collection  # pylint: disable=g-import-not-at-top
+  task = task or settings['task']
+  if sgs_sector_deg is not None:
+    settings = dict(settings, sgs_sector_deg=sgs_sector_deg)
+  task_kwargs = loading.task_kwargs(settings, init, random=seed, **task_overrides)
+  env = metrics.PhysicalMetrics(suite.load(
+      'hand', task, task_kwargs=task_kwargs,
+      environment_kwargs=dict(raise_exception_on_physics_error=False)))
+  try:
+    keys = collection.observation_keys(env)
+    actor = loading.greedy_actor(config, saved, keys, env.action_spec().shape[0])
+    summaries, frames = rollouts(env, actor, episodes, video_seconds, camera)
+  finally:
+    env.close()
+  result = dict(task=task, run=str(run_dir), checkpoint_iteration=int(saved['iteration']),
+                env_steps_trained=int(saved['env_steps']), **report(summaries),
+                noise=task_kwargs.get('noise', {}),
+                perturbation_force=task_kwargs.get('perturbation_force', 0.0))
+  return result, frames
