@@ -26,10 +26,10 @@ def axis_name(axis):
   return str(np.round(axis, 2).tolist())
 
 
-def _draw_axis(task):
+def _draw_axis(axis):
   # The palm, and so the hand frame, sits at the world's origin.
   centre = np.asarray(grasp.GRASP_CENTRE, float)
-  tail, head = centre + _ARROW_FROM * task.axis, centre + _ARROW_TO * task.axis
+  tail, head = centre + _ARROW_FROM * axis, centre + _ARROW_TO * axis
 
   def callback(physics, scene):
     del physics  # Unused.
@@ -43,8 +43,9 @@ def _draw_axis(task):
   return callback
 
 
-def render(physics, task, camera='close', caption='', height=HEIGHT, width=WIDTH):
-  """An RGB frame from `camera` with the task's axis and `caption` drawn in."""
-  overlays = (engine.TextOverlay(f'turn about {axis_name(task.axis)}', caption),)
+def render(physics, task, camera='close', caption='', height=HEIGHT, width=WIDTH, axis=None):
+  """An RGB frame from `camera` with `axis` (default the task's) and `caption` drawn in."""
+  axis = np.asarray(task.axis if axis is None else axis, float)
+  overlays = (engine.TextOverlay(f'turn about {axis_name(axis)}', caption),)
   return physics.render(height, width, camera_id=camera, overlays=overlays,
-                        scene_callback=_draw_axis(task))
+                        scene_callback=_draw_axis(axis))

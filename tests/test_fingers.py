@@ -105,7 +105,8 @@ def test_the_policy_is_shared_by_default_exactly_where_the_symmetry_holds(domain
                                                                          task_name):
   env = suite.load(domain_name, task_name, task_kwargs=dict(init='fixed'))
   axis = env.task.axis
-  z_axis = task_name.endswith('_z')
+  # A re-orientation starts from grasps about z and its policies are the gaits'.
+  z_axis = task_name.endswith('_z') or task_name.startswith('reorient_')
   assert fingers.finger_shared_for(None, axis, task_name) == z_axis
   assert fingers.finger_shared_for(False, axis, task_name) is False
   if z_axis:

@@ -22,11 +22,13 @@ def _rollout(env, seed):
   return timesteps
 
 
-def test_all_tasks_are_every_object_and_axis():
+SHAPES = ('sphere', 'cylinder', 'cube', 'icosahedron', 'dodecahedron')
+
+
+def test_all_tasks_are_every_object_and_axis_and_its_reorientation():
   names = {task for _, task in suite.ALL_TASKS}
-  assert names == {f'gait_{shape}_{axis}'
-                   for shape in ('sphere', 'cylinder', 'cube', 'icosahedron', 'dodecahedron')
-                   for axis in 'xyz'}
+  assert names == ({f'gait_{shape}_{axis}' for shape in SHAPES for axis in 'xyz'}
+                   | {f'reorient_{shape}' for shape in SHAPES})
   assert {domain for domain, _ in suite.ALL_TASKS} == {'hand'}
 
 
@@ -40,17 +42,20 @@ class TestTask:
     np.testing.assert_array_equal(action_spec.minimum, -1.0)
     np.testing.assert_array_equal(action_spec.maximum, 1.0)
     obs_spec = env.observation_spec()
-    assert set(obs_spec) == {
-        'hand/joint_positions', 'hand/joint_setpoints',
-        'hand/fingertip_contact_positions', 'hand/fingertip_contact_forces',
-        'hand/fingertip_contact_normals'}
+    hand = {'hand/joint_positions', 'hand/joint_setpoints',
+            'hand/fingertip_contact_positions', 'hand/fingertip_contact_forces',
+            'hand/fingertip_contact_normals'}
+    # The gaits observe the hand alone; a re-orientation also its goal.
+    goal = ({'orientation_error', 'target_orientation', 'object_orientation'}
+            if task.startswith('reorient') else set())
+    assert set(obs_spec) == hand | goal
     timesteps = _rollout(env, seed=1)
     for timestep in timesteps:
       for name, spec in obs_spec.items():
         spec.validate(timestep.observation[name])
     for timestep in timesteps[1:]:
       assert np.isfinite(timestep.reward)
-      assert -np.inf < timestep.reward <= 0.5
+      assert -np.inf < timestep.reward <= (1.0 if goal else 0.5)
       assert timestep.discount in (0.0, 1.0)
     for name in ('hand/joint_positions', 'hand/joint_setpoints'):
       values = np.array([t.observation[name] for t in timesteps])

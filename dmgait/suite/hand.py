@@ -10,6 +10,7 @@ from dmgait import environment
 from dmgait import hand as hand_module
 from dmgait import initializers
 from dmgait import objects
+from dmgait import reorientation
 from dmgait import task as task_module
 
 SUITE = containers.TaggedTasks()
@@ -47,6 +48,8 @@ class TaskOptions:
     bank_size: with sgs, how many grasps the bank holds.
     cache_dir: with sgs, where banks are kept.
     sector: with sgs, the width (rad) of each finger's sector of the annulus.
+    targets: the reorient tasks' target orientations, one of
+      `reorientation.TARGETS`; None for 'uniform'.
   """
   init: str = 'sgs'
   observations: tuple = tuple(task_module.OBSERVATION_COMPONENTS)
@@ -62,6 +65,7 @@ class TaskOptions:
   bank_size: int = None
   cache_dir: str = None
   sector: float = None
+  targets: str = None
 
   @classmethod
   def of(cls, task_kwargs):
@@ -108,10 +112,47 @@ class TaskOptions:
       raise ValueError(f'bank_size must be at least 1, got {self.bank_size}.')
     if self.sector is not None and not self.sector > 0:
       raise ValueError(f'sector must be > 0 (rad), got {self.sector}.')
+    if self.targets is not None and self.targets not in reorientation.TARGETS:
+      raise ValueError(f'Unknown targets {self.targets!r}; allowed: '
+                       f'{", ".join(reorientation.TARGETS)}.')
     object.__setattr__(self, 'physics', task_module.PhysicsOptions.of(self.physics))
 
 
 TASK_OPTIONS = tuple(field.name for field in dataclasses.fields(TaskOptions))
+
+
+def _entities(shape, axis, options):
+  """The hand, the object and the initializer of grasps about `axis`."""
+  noise = options.noise
+  hand = hand_module.Hand(
+      joint_position_noise=noise.get('q', 0.0),
+      joint_setpoint_noise=noise.get('q_d', 0.0),
+      contact_position_noise=noise.get('c', 0.0),
+      contact_force_noise=noise.get('t_n', 0.0))
+  obj = objects.Object(shape)
+  given = {name: getattr(options, name) for name in ('settle_time',) + _SGS_ONLY
+           if getattr(options, name) is not None}
+  if options.init == 'sgs':
+    initializer = initializers.StableGraspSampler(hand, obj, axis, **given)
+  else:
+    initializer = initializers.FixedGrasp(hand, obj, axis, **given)
+  return hand, obj, initializer
+
+
+def _task_arguments(options):
+  """The options every hand task takes, as `task.Gait` names them."""
+  return dict(observations=options.observations, action_scale=options.action_scale,
+              perturbation_force=options.perturbation_force,
+              perturbation_rate=options.perturbation_rate, drop_penalty=options.drop_penalty,
+              log_observables=options.log_observables, physics=options.physics)
+
+
+def _environment(task, options, time_limit, environment_kwargs):
+  kwargs = dict(time_limit=time_limit, random_state=options.random,
+                strip_singleton_obs_buffer_dim=True,
+                recompile_mjcf_every_episode=False)
+  kwargs.update(environment_kwargs or {})
+  return environment.Environment(task, **kwargs)
 
 
 def gait(shape, axis, environment_kwargs=None, **task_kwargs):
@@ -130,29 +171,24 @@ def gait(shape, axis, environment_kwargs=None, **task_kwargs):
     ValueError: an unknown option or a bad value, saying what is allowed.
   """
   options = TaskOptions.of(task_kwargs)
-  noise = options.noise
-  hand = hand_module.Hand(
-      joint_position_noise=noise.get('q', 0.0),
-      joint_setpoint_noise=noise.get('q_d', 0.0),
-      contact_position_noise=noise.get('c', 0.0),
-      contact_force_noise=noise.get('t_n', 0.0))
-  obj = objects.Object(shape)
-  given = {name: getattr(options, name) for name in ('settle_time',) + _SGS_ONLY
-           if getattr(options, name) is not None}
-  if options.init == 'sgs':
-    initializer = initializers.StableGraspSampler(hand, obj, axis, **given)
-  else:
-    initializer = initializers.FixedGrasp(hand, obj, axis, **given)
-  task = task_module.Gait(
-      hand, obj, axis, initializer, observations=options.observations,
-      action_scale=options.action_scale, perturbation_force=options.perturbation_force,
-      perturbation_rate=options.perturbation_rate, drop_penalty=options.drop_penalty,
-      log_observables=options.log_observables, physics=options.physics)
-  kwargs = dict(time_limit=task_module.TIME_LIMIT, random_state=options.random,
-                strip_singleton_obs_buffer_dim=True,
-                recompile_mjcf_every_episode=False)
-  kwargs.update(environment_kwargs or {})
-  return environment.Environment(task, **kwargs)
+  if options.targets is not None:
+    raise ValueError('targets is an option of the reorient tasks, not of the gait tasks.')
+  hand, obj, initializer = _entities(shape, axis, options)
+  task = task_module.Gait(hand, obj, axis, initializer, **_task_arguments(options))
+  return _environment(task, options, task_module.TIME_LIMIT, environment_kwargs)
+
+
+def reorient(shape, environment_kwargs=None, **task_kwargs):
+  """Builds the environment that turns `shape` to a target orientation (`reorientation`).
+
+  Episodes start from grasps about the hand's z axis and last up to
+  `reorientation.TIME_LIMIT`; arguments and errors as `gait`'s.
+  """
+  options = TaskOptions.of(task_kwargs)
+  hand, obj, initializer = _entities(shape, AXES['z'], options)
+  task = reorientation.Reorient(hand, obj, initializer, targets=options.targets or 'uniform',
+                                **_task_arguments(options))
+  return _environment(task, options, reorientation.TIME_LIMIT, environment_kwargs)
 
 
 def _register(shape, axis_name):
@@ -165,6 +201,15 @@ def _register(shape, axis_name):
   SUITE.add(*tags)(make)
 
 
+def _register_reorient(shape):
+  def make(environment_kwargs=None, **task_kwargs):
+    return reorient(shape, environment_kwargs=environment_kwargs, **task_kwargs)
+  make.__name__ = f'reorient_{shape}'
+  make.__doc__ = f'Turn the {shape} to a target orientation in the hand.'
+  SUITE.add('reorient')(make)
+
+
 for _shape in objects.SHAPES:
   for _axis in AXES:
     _register(_shape, _axis)
+  _register_reorient(_shape)

@@ -1,0 +1,161 @@
+"""Re-orients an object by sequencing its axis policies, and measures it.
+
+    python agents/reorient.py --object cube --episodes 50
+
+Runs `agents/sequencer.py` on `reorient_<object>` with the trained policies
+`runs/gait_<object>_z` and `runs/gait_<object>_x` and their measured rates
+(median radians per 30 s in each run's `evaluation.json`). For each sensing
+(the object's pose, or the hand's own) it prints the success rate within the
+task's 60 s, the time to success against the plan's time at those rates, the
+drops, and the final orientation error.
+"""
+
+import json
+import pathlib
+import sys
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent.parent))
+
+# First: it sets the process's defaults for MuJoCo and JAX.
+from agents import cli  # pylint: disable=g-import-not-at-top,g-bad-import-order
+from absl import app  # pylint: disable=g-import-not-at-top
+from absl import flags
+import numpy as np
+
+from agents import sequencer as sequencer_module
+from agents.ppo import checkpoints
+from agents.ppo import loading
+from dmgait import frames
+from dmgait import objects
+from dmgait import reorientation
+from dmgait import task as task_module
+
+_OBJECT = flags.DEFINE_enum('object', 'sphere', list(objects.SHAPES), 'The object to re-orient.')
+_EPISODES = flags.DEFINE_integer('episodes', 50, 'Episodes per sensing.')
+_TARGETS = flags.DEFINE_enum('targets', 'uniform', list(reorientation.TARGETS), 'Target orientations: uniform over rotations, at least 90 degrees away (far), or about z alone.')
+_SENSING = flags.DEFINE_list('sensing', list(sequencer_module.SENSING), 'What tells a turn is made: the object\'s pose (object) or the hand\'s own sensing (hand); each is reported.')
+_Z_RUN = flags.DEFINE_string('z_run', None, 'The z-axis gait policy\'s run; default runs/gait_<object>_z.')
+_X_RUN = flags.DEFINE_string('x_run', None, 'The x-axis pivoting policy\'s run; default runs/gait_<object>_x.')
+_INIT = flags.DEFINE_enum('init', 'sgs', ['sgs', 'fixed'], 'Initial grasps: Stable Grasp Sampling or the fixed grasp.')
+_SEED = flags.DEFINE_integer('seed', 2000, 'Seed of the episodes (the same targets for every sensing).')
+_VIDEO = flags.DEFINE_string('video', None, 'Write the first episode of the first sensing as an mp4 here.')
+_JSON = flags.DEFINE_bool('json', False, 'Print one JSON object instead of a table.')
+
+# The task options both policies must share: they act in one environment.
+_SHARED_SETTINGS = ('observations', 'physics', 'action_scale')
+
+
+def load_runs(runs):
+  """Each axis's (config, saved state) and measured rate (rad/s), and their shared settings."""
+  policies, rates, settings = {}, {}, {}
+  for axis, run in runs.items():
+    settings[axis], config, saved = loading.load_run(run)
+    policies[axis] = (config, saved)
+    try:
+      evaluation = json.loads((pathlib.Path(run) / 'evaluation.json').read_text())
+    except (OSError, ValueError):
+      cli.fail(f'{run} has no evaluation.json to take its rate from; make it with: '
+               f'python agents/evaluate.py --run {run} --episodes 20 --json > '
+               f'{run}/evaluation.json')
+    rates[axis] = evaluation['rotation_rad_median'] / task_module.TIME_LIMIT
+    if rates[axis] <= 0:
+      cli.fail(f'{run} does not turn its object (median {evaluation["rotation_rad_median"]:.2f} '
+               'rad per 30 s): it cannot make a turn')
+  for key in _SHARED_SETTINGS:
+    values = {axis: s.get(key) for axis, s in settings.items()}
+    if len({json.dumps(v, sort_keys=True) for v in values.values()}) > 1:
+      cli.fail(f'the axis policies were trained with different {key}: {values}')
+  return policies, rates, settings['z']
+
+
+def episode(env, sequencer, video=None):
+  """One episode of `sequencer`; its summary, and its frames into `video` if a list."""
+  timestep = env.reset()
+  sequencer.observe_first(timestep)
+  while not timestep.last():
+    action = sequencer.select_action(timestep.observation)
+    timestep = env.step(action)
+    sequencer.observe(action, timestep)
+    if video is not None:
+      axis = sequencer_module.AXES.get(sequencer.axis, env.task.axis)
+      caption = (f'{env.physics.time():4.1f} s, error '
+                 f'{float(timestep.observation["orientation_error"]):.2f} rad')
+      video.append(frames.render(env.physics, env.task, 'close', caption, axis=axis))
+  return dict(success=bool(env.task.succeeded), seconds=float(env.physics.time()),
+              dropped=bool(env.task.grasp_state.dropped),
+              final_error_rad=float(timestep.observation['orientation_error']),
+              predicted_seconds=sequencer.predicted_seconds,
+              planned_turns=[list(t) for t in sequencer.planned_turns],
+              turns_made=sequencer.turns_made,
+              recovery_steps=sequencer.recoveries)
+
+
+def report(episodes):
+  successes = [e for e in episodes if e['success']]
+  return dict(
+      episodes=len(episodes),
+      success_rate=len(successes) / len(episodes),
+      seconds_to_success_median=(float(np.median([e['seconds'] for e in successes]))
+                                 if successes else None),
+      over_predicted_median=(float(np.median([e['seconds'] / max(e['predicted_seconds'], 0.05)
+                                              for e in successes])) if successes else None),
+      predicted_seconds_median=float(np.median([e['predicted_seconds'] for e in episodes])),
+      drop_rate=sum(e['dropped'] for e in episodes) / len(episodes),
+      final_error_rad_median=float(np.median([e['final_error_rad'] for e in episodes])))
+
+
+def main(argv):
+  del argv  # Unused.
+  shape = _OBJECT.value
+  unknown = set(_SENSING.value) - set(sequencer_module.SENSING)
+  if unknown or not _SENSING.value:
+    cli.fail(f'--sensing takes {", ".join(sequencer_module.SENSING)}, got {_SENSING.value}')
+  runs = dict(z=_Z_RUN.value or f'runs/gait_{shape}_z')
+  if _TARGETS.value != 'z':  # Turns off the z axis need the pivoting policy.
+    runs['x'] = _X_RUN.value or f'runs/gait_{shape}_x'
+  from dmgait import suite  # pylint: disable=g-import-not-at-top
+  from agents.ppo import collection  # pylint: disable=g-import-not-at-top
+
+  def make_env(settings):
+    return suite.load('hand', f'reorient_{shape}', task_kwargs=loading.task_kwargs(
+        settings, _INIT.value, targets=_TARGETS.value, random=_SEED.value))
+
+  try:
+    policies, rates, settings = load_runs(runs)
+  except checkpoints.CheckpointError as e:
+    cli.fail(f'{e}; train the axis policies first (docs/results.md)')
+  env = make_env(settings)
+  keys = collection.observation_keys(env)
+  env.close()
+  actors = {axis: loading.greedy_actor(config, saved, keys, 15)
+            for axis, (config, saved) in policies.items()}
+  results, video = {}, []
+  for sensing in _SENSING.value:
+    env = make_env(settings)  # The same seed: the same targets for each sensing.
+    sequencer = sequencer_module.Sequencer(actors, rates, sensing)
+    episodes = [episode(env, sequencer, video if _VIDEO.value and i == 0 and not results
+                        else None) for i in range(_EPISODES.value)]
+    env.close()
+    results[sensing] = dict(report(episodes), episodes_detail=episodes)
+  if _VIDEO.value:
+    import imageio  # pylint: disable=g-import-not-at-top
+    imageio.mimwrite(_VIDEO.value, video, fps=round(1 / task_module.CONTROL_TIMESTEP))
+  result = dict(object=shape, targets=_TARGETS.value, runs=runs, rates_rad_per_s=rates,
+                seed=_SEED.value, sensing=results)
+  if _JSON.value:
+    print(json.dumps(result))
+    return
+  print(f'reorient_{shape}, {_TARGETS.value} targets, {_EPISODES.value} episodes of up to '
+        f'{reorientation.TIME_LIMIT:.0f} s; rates ' +
+        ', '.join(f'{axis} {rate:.2f} rad/s' for axis, rate in rates.items()))
+  for sensing, r in results.items():
+    seconds, ratio = r['seconds_to_success_median'], r['over_predicted_median']
+    print(f'  sensing {sensing:6s}: success {r["success_rate"]:5.0%}, drops {r["drop_rate"]:4.0%}, '
+          f'time to success {"-" if seconds is None else format(seconds, ".1f") + " s"} '
+          f'(median; planned {r["predicted_seconds_median"]:.1f} s, ratio '
+          f'{"-" if ratio is None else format(ratio, ".2f")}), '
+          f'final error {r["final_error_rad_median"]:.2f} rad')
+
+
+if __name__ == '__main__':
+  app.run(main)

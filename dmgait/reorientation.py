@@ -1,0 +1,211 @@
+"""Re-orientation: turn the object to a target orientation in the hand frame.
+
+The paper learns one policy per axis of the hand and proposes to reach any
+orientation by running them in sequence; this task is what such a sequence is
+measured on. Each episode draws a target orientation of the object relative
+to the hand. The episode succeeds, and ends, when the object is within
+`TOLERANCE` of it while three or more fingertips and nothing else hold it; it
+fails when the object is dropped or after `TIME_LIMIT`.
+
+Reward per control step: 1 on success, else 0. The orientation error, the
+target and the object's orientation are task observables, for a sequencer
+that reads the object's pose (as a camera would give it) and for logging; the hand's observables, which the
+axis policies read, are those of the gaiting tasks.
+"""
+
+import math
+
+from dm_control.composer.observation import observable
+import numpy as np
+
+from dmgait import task as task_module
+
+# MuJoCo Playground's LeapCubeReorient counts a target reached within 0.4 rad.
+TOLERANCE = 0.4
+# Time for several turns at the axis policies' rates (about 1 rad/s about z).
+TIME_LIMIT = 60.0
+# Target distributions: uniform over rotations; uniform over those at least
+# 90 degrees from the start; a turn about the hand's z axis alone (what one
+# finger-gaiting policy reaches, the sequence's yardstick).
+TARGETS = ('uniform', 'far', 'z')
+FAR_ANGLE = math.pi / 2
+# What the task observes besides the hand: the goal, and the object's pose
+# (in the hand frame, 3x3 matrices flattened) as a camera would give it.
+GOAL_OBSERVABLES = ('target_orientation', 'orientation_error', 'object_orientation')
+
+
+def random_rotation(random_state):
+  """A rotation matrix drawn uniformly over rotations (a normalised Gaussian quaternion)."""
+  w, x, y, z = random_state.normal(size=4).tolist()
+  norm = math.sqrt(w * w + x * x + y * y + z * z)
+  w, x, y, z = w / norm, x / norm, y / norm, z / norm
+  return np.array([
+      [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+      [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+      [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
+
+
+def rotation_vector(rotation):
+  """The axis times the angle (rad) of a rotation matrix (its angle below pi)."""
+  m = rotation
+  vector = 0.5 * np.array([m[2, 1] - m[1, 2], m[0, 2] - m[2, 0], m[1, 0] - m[0, 1]])
+  sine = float(np.linalg.norm(vector))
+  angle = rotation_angle(rotation)
+  return vector * (angle / sine) if sine > 1e-12 else vector
+
+
+def rotation_angle(rotation):
+  """The angle (rad, 0 to pi) of a rotation matrix."""
+  return math.acos(min(1.0, max(-1.0, (float(np.trace(rotation)) - 1.0) / 2.0)))
+
+
+class Reorient(task_module.Gait):
+  """Bring the object to an orientation drawn each episode, held by fingertips only."""
+
+  def __init__(self, hand, obj, initializer, targets='uniform', **gait_options):
+    """Builds the task.
+
+    Args:
+      hand: a `dmgait.hand.Hand`.
+      obj: a `dmgait.objects.Object`.
+      initializer: places hand and object (grasps about the hand's z axis).
+      targets: one of `TARGETS` (`dmgait.suite.hand.TaskOptions` checks it).
+      **gait_options: the options of `task.Gait` but the axis (observations,
+        noise, perturbations, physics); its axis is z, the grasps' axis.
+    """
+    super().__init__(hand, obj, (0.0, 0.0, 1.0), initializer, **gait_options)
+    self._targets = targets
+    self._target = np.eye(3)
+    self._error = 0.0
+    self._succeeded = False
+    self._task_observables['target_orientation'] = observable.Generic(
+        lambda _: self._target.ravel().copy())
+    self._task_observables['orientation_error'] = observable.Generic(
+        lambda _: np.float64(self._error))
+    self._task_observables['object_orientation'] = observable.Generic(
+        lambda physics: self.object_orientation(physics).ravel())
+    for name in GOAL_OBSERVABLES:
+      self._task_observables[name].enabled = True
+
+  @property
+  def target(self):
+    """The target orientation of the object in the hand frame (a rotation matrix)."""
+    return self._target
+
+  @property
+  def succeeded(self):
+    """The object is within `TOLERANCE` of the target, held by fingertips only."""
+    return self._succeeded
+
+  def set_target(self, physics, rotation):
+    """Replaces this episode's target (a rotation matrix in the hand frame)."""
+    rotation = np.asarray(rotation, float)
+    if rotation.shape != (3, 3) or not np.allclose(rotation @ rotation.T, np.eye(3), atol=1e-6):
+      raise ValueError(f'target must be a 3x3 rotation matrix, got {rotation.tolist()}.')
+    self._target = rotation.copy()
+    self._update_goal(physics)
+
+  def object_orientation(self, physics):
+    """The object's orientation in the hand frame (a rotation matrix)."""
+    palm = physics.bind(self._hand.palm_frame).xmat.reshape(3, 3)
+    return palm.T @ physics.data.xmat[self._object.body_id].reshape(3, 3)
+
+  def orientation_error(self, physics):
+    """The angle (rad) of the turn from the object's orientation to the target."""
+    return rotation_angle(self._target @ self.object_orientation(physics).T)
+
+  def initialize_episode(self, physics, random_state):
+    super().initialize_episode(physics, random_state)
+    start = self.object_orientation(physics)
+    if self._targets == 'z':
+      self._target = turn_matrix('z', random_state.uniform(-math.pi, math.pi)) @ start
+    else:
+      while True:  # Rejection: a far target is found in about 1.5 draws.
+        self._target = random_rotation(random_state)
+        if (self._targets == 'uniform'
+            or rotation_angle(self._target @ start.T) >= FAR_ANGLE):
+          break
+    self._update_goal(physics)
+
+  def after_step(self, physics, random_state):
+    super().after_step(physics, random_state)
+    self._update_goal(physics)
+
+  def _update_goal(self, physics):
+    self._error = self.orientation_error(physics)
+    self._succeeded = self._error <= TOLERANCE and self._state.held_by_fingertips
+
+  def get_reward(self, physics):
+    return 1.0 if self._succeeded else 0.0
+
+  def should_terminate_episode(self, physics):
+    return self._state.dropped or self._succeeded
+
+  def get_discount(self, physics):
+    return 0.0 if self._state.dropped or self._succeeded else 1.0
+
+
+# Turns shorter than this (rad) are left out of a plan.
+_NEGLIGIBLE_TURN = 1e-3
+# Swaps the hand's x and z axes (a proper rotation: y flips), so that x-z-x
+# angles are the z-x-z angles of the conjugated rotation.
+_SWAP_X_Z = np.array([[0.0, 0.0, 1.0], [0.0, -1.0, 0.0], [1.0, 0.0, 0.0]])
+
+
+def _zxz(rotation):
+  """Both solutions (a, b, c) of rotation = Rz(c) Rx(b) Rz(a): a first, about fixed axes."""
+  m = rotation
+  b = math.acos(min(1.0, max(-1.0, m[2, 2])))
+  if math.sin(b) > 1e-6:
+    a, c = math.atan2(m[2, 0], m[2, 1]), math.atan2(m[0, 2], -m[1, 2])
+    return [(a, b, c), (a + math.pi, -b, c + math.pi)]
+  if m[2, 2] > 0:  # A turn about z alone.
+    return [(math.atan2(m[1, 0], m[0, 0]), 0.0, 0.0)]
+  return [(0.0, math.pi, math.atan2(m[1, 0], m[0, 0]))]  # Half a turn about x, then z.
+
+
+def _turns(angles, axes):
+  """Positive turns (axis, rad) of Euler angles, negligible ones left out, neighbours merged."""
+  turns = []
+  for angle, axis in zip(angles, axes):
+    angle %= 2 * math.pi
+    if _NEGLIGIBLE_TURN < angle < 2 * math.pi - _NEGLIGIBLE_TURN:
+      if turns and turns[-1][0] == axis:
+        turns[-1] = (axis, (turns[-1][1] + angle) % (2 * math.pi))
+      else:
+        turns.append((axis, angle))
+  return [t for t in turns if t[1] > _NEGLIGIBLE_TURN]
+
+
+def plan(rotation, rates):
+  """The quickest turns about the hand's axes whose sequence makes `rotation`.
+
+  An axis policy turns its object one way, so every turn is positive (a turn
+  of -1 rad is one of 2 pi - 1). The candidates are the z-x-z and x-z-x Euler
+  angles of `rotation`, both solutions of each; the quickest at `rates` wins.
+
+  Args:
+    rotation: the turn to make, a rotation matrix in the hand frame.
+    rates: rad/s of the available policies by axis name, 'z' and/or 'x'.
+
+  Returns:
+    [(axis name, radians)] in the order to make them (the first turn acts
+    first, each about the hand's fixed axis), or None where the available
+    axes cannot make `rotation`.
+  """
+  rotation = np.asarray(rotation, float)
+  candidates = [_turns(a, 'zxz') for a in _zxz(rotation)]
+  candidates += [_turns(a, 'xzx') for a in _zxz(_SWAP_X_Z @ rotation @ _SWAP_X_Z.T)]
+  usable = [turns for turns in candidates if all(axis in rates for axis, _ in turns)]
+  if not usable:
+    return None
+  return min(usable, key=lambda turns: sum(angle / rates[axis] for axis, angle in turns))
+
+
+def turn_matrix(axis, angle):
+  """The rotation matrix of a turn by `angle` about the hand's `axis` ('x', 'y' or 'z')."""
+  c, s = math.cos(angle), math.sin(angle)
+  i, j = {'x': (1, 2), 'y': (2, 0), 'z': (0, 1)}[axis]
+  matrix = np.eye(3)
+  matrix[i, i], matrix[i, j], matrix[j, i], matrix[j, j] = c, -s, s, c
+  return matrix

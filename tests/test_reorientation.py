@@ -1,0 +1,65 @@
+"""The re-orientation tasks: their targets, their error and their success, by meaning."""
+
+import math
+
+import numpy as np
+import pytest
+
+from dmgait import reorientation
+from dmgait import suite
+
+
+def test_uniform_rotations_have_the_angles_of_uniform_rotations():
+  random_state = np.random.RandomState(0)
+  angles = [reorientation.rotation_angle(reorientation.random_rotation(random_state))
+            for _ in range(4000)]
+  # Uniform over rotations, the angle has density (1 - cos t) / pi on [0, pi]:
+  # its mean is pi/2 + 2/pi, and P(t < a) = (a - sin a) / pi.
+  assert np.mean(angles) == pytest.approx(math.pi / 2 + 2 / math.pi, abs=0.03)
+  assert np.mean(np.array(angles) < 1.0) == pytest.approx((1.0 - math.sin(1.0)) / math.pi,
+                                                          abs=0.02)
+
+
+@pytest.mark.parametrize('targets', reorientation.TARGETS)
+def test_targets_are_drawn_from_their_distribution(make_env, targets):
+  env = make_env('reorient_cube', targets=targets, random=3)
+  for _ in range(5):
+    timestep = env.reset()
+    start = env.task.object_orientation(env.physics)
+    turn = env.task.target @ start.T
+    error = reorientation.rotation_angle(turn)
+    assert timestep.observation['orientation_error'] == pytest.approx(error)
+    np.testing.assert_allclose(timestep.observation['target_orientation'],
+                               env.task.target.ravel())
+    if targets == 'z':  # A turn about the hand's z axis leaves z where it was.
+      np.testing.assert_allclose(turn[:, 2], [0.0, 0.0, 1.0], atol=1e-9)
+    if targets == 'far':
+      assert error >= math.pi / 2
+
+
+def test_a_held_object_at_its_target_succeeds_and_ends_the_episode(make_env):
+  env = make_env('reorient_sphere', random=0)
+  env.reset()
+  here = env.task.object_orientation(env.physics)
+  tilt = np.array([[1.0, 0.0, 0.0], [0.0, math.cos(0.6), -math.sin(0.6)],
+                   [0.0, math.sin(0.6), math.cos(0.6)]])
+  env.task.set_target(env.physics, tilt @ here)  # 0.6 rad away: not reached.
+  timestep = env.step(np.zeros(15))
+  assert not timestep.last() and timestep.reward == 0.0
+  assert timestep.observation['orientation_error'] == pytest.approx(0.6, abs=0.05)
+  env.task.set_target(env.physics, env.task.object_orientation(env.physics))
+  assert env.task.grasp_state.held_by_fingertips
+  timestep = env.step(np.zeros(15))
+  assert env.task.succeeded
+  assert timestep.last() and timestep.reward == 1.0 and timestep.discount == 0.0
+
+
+def test_bad_targets_are_refused(make_env):
+  with pytest.raises(ValueError, match="Unknown targets 'near'; allowed: uniform, far, z"):
+    suite.load('hand', 'reorient_cube', task_kwargs=dict(targets='near'))
+  with pytest.raises(ValueError, match='targets is an option of the reorient tasks'):
+    suite.load('hand', 'gait_cube_z', task_kwargs=dict(targets='z'))
+  env = make_env('reorient_cube')
+  env.reset()
+  with pytest.raises(ValueError, match='3x3 rotation matrix'):
+    env.task.set_target(env.physics, np.ones((3, 3)))

@@ -1,0 +1,133 @@
+"""Re-orientation by sequenced axis policies: the plan's geometry and the turns' accounting."""
+
+import json
+import math
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from agents import sequencer as sequencer_module
+from agents.ppo import collection
+from agents.ppo import loading
+from dmgait import reorientation
+from dmgait import suite
+from dmgait import task as task_module
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+SPHERE_Z = os.path.join(ROOT, 'runs', 'gait_sphere_z')
+
+
+def _product(turns):
+  rotation = np.eye(3)
+  for axis, angle in turns:
+    rotation = reorientation.turn_matrix(axis, angle) @ rotation  # About the fixed axes.
+  return rotation
+
+
+@pytest.mark.parametrize('rates', [dict(z=1.0, x=1.0), dict(z=1.0, x=0.2)])
+def test_a_plan_makes_the_rotation_with_positive_turns(rates):
+  random_state = np.random.RandomState(0)
+  for _ in range(300):
+    rotation = reorientation.random_rotation(random_state)
+    turns = reorientation.plan(rotation, rates)
+    assert 1 <= len(turns) <= 3
+    assert all(0 < angle < 2 * math.pi for _, angle in turns)
+    assert all(a != b for (a, _), (b, _) in zip(turns, turns[1:]))  # Neighbours merged.
+    np.testing.assert_allclose(_product(turns), rotation, atol=3e-3)
+
+
+def test_a_plan_is_the_quickest_at_the_rates():
+  rotation = reorientation.turn_matrix('x', 1.0) @ reorientation.turn_matrix('z', -0.5)
+  turns = reorientation.plan(rotation, dict(z=1.0, x=1.0))
+  assert [axis for axis, _ in turns] == ['z', 'x']
+  assert [angle for _, angle in turns] == pytest.approx([2 * math.pi - 0.5, 1.0])
+  # A slow z policy makes the same rotation with less turning about z.
+  turns = reorientation.plan(rotation, dict(z=0.05, x=1.0))
+  assert sum(a for axis, a in turns if axis == 'z') < 2 * math.pi - 0.5
+  np.testing.assert_allclose(_product(turns), rotation, atol=3e-3)
+  # With the z policy alone, only turns about z can be made.
+  [(axis, angle)] = reorientation.plan(reorientation.turn_matrix('z', -1.0), dict(z=1.0))
+  assert axis == 'z' and angle == pytest.approx(2 * math.pi - 1.0)
+  assert reorientation.plan(rotation, dict(z=1.0)) is None
+
+
+def _sphere_sequencer(sensing, rate=0.9):
+  """The shipped sphere policy as the z turn, from the fixed grasp (no bank to build)."""
+  settings, config, saved = loading.load_run(SPHERE_Z)
+  env = suite.load('hand', 'reorient_sphere', task_kwargs=loading.task_kwargs(
+      settings, 'fixed', targets='z', random=0))
+  actor = loading.greedy_actor(config, saved, collection.observation_keys(env), 15)
+  return env, sequencer_module.Sequencer(dict(z=actor), dict(z=rate), sensing)
+
+
+@pytest.mark.parametrize('sensing', sequencer_module.SENSING)
+def test_a_turn_lasts_until_the_object_turned_that_far_or_its_time_passed(sensing):
+  env, sequencer = _sphere_sequencer(sensing)
+  timestep = env.reset()
+  sequencer.observe_first(timestep)
+  start = env.task.object_orientation(env.physics)
+  # The sequencer plans 1.5 rad about z; the task's own target is off the z
+  # axis, so that success cannot end the episode first.
+  sequencer.turns = [['z', 1.5]]
+  env.task.set_target(env.physics, reorientation.turn_matrix('x', math.pi / 2) @ start)
+  steps = 0
+  while not sequencer.turns_made and not timestep.last():
+    action = sequencer.select_action(timestep.observation)
+    timestep = env.step(action)
+    sequencer.observe(action, timestep)
+    steps += 1
+  assert not timestep.last(), 'the sphere was dropped during the turn'
+  turned = reorientation.rotation_vector(env.task.object_orientation(env.physics) @ start.T)[2]
+  if sensing == 'object':
+    assert turned == pytest.approx(1.5, abs=0.15)
+  else:  # Dead reckoning: 1.5 rad at 0.9 rad/s, whatever the object did.
+    assert steps == math.ceil(1.5 / 0.9 / task_module.CONTROL_TIMESTEP - 1e-9)
+    assert turned > 0.5
+  action = sequencer.select_action(timestep.observation)
+  if sensing == 'hand':  # Nothing left to turn: the set-points are held.
+    np.testing.assert_array_equal(action, np.zeros(15))
+  else:  # Plans again, from where the sphere is, towards its own target.
+    assert sequencer.turns and sequencer.turns[0][0] == 'z'
+
+
+def test_a_turn_off_the_policies_axes_is_refused():
+  env, sequencer = _sphere_sequencer('object')
+  timestep = env.reset()
+  observation = dict(timestep.observation, target_orientation=reorientation.turn_matrix(
+      'x', 1.0).ravel())
+  with pytest.raises(ValueError, match='needs the x-axis policy too'):
+    sequencer.observe_first(timestep._replace(observation=observation))
+  with pytest.raises(ValueError, match="Unknown sensing 'camera'"):
+    sequencer_module.Sequencer(dict(z=None), dict(z=1.0), 'camera')
+
+
+def _reorient(*args):
+  return subprocess.run([sys.executable, os.path.join(ROOT, 'agents', 'reorient.py'), *args],
+                        capture_output=True, text=True, cwd=ROOT,
+                        env=dict(os.environ, PYTHONWARNINGS='ignore'))
+
+
+def test_reorient_reports_each_sensing_on_turns_about_z():
+  result = _reorient('--object', 'sphere', '--targets', 'z', '--init', 'fixed', '--episodes',
+                     '2', '--json')
+  assert result.returncode == 0, result.stderr[-3000:]
+  report = json.loads(result.stdout.strip().splitlines()[-1])
+  assert set(report['sensing']) == set(sequencer_module.SENSING)
+  evaluation = json.load(open(os.path.join(SPHERE_Z, 'evaluation.json')))
+  assert report['rates_rad_per_s']['z'] == pytest.approx(
+      evaluation['rotation_rad_median'] / task_module.TIME_LIMIT)
+  for sensing in report['sensing'].values():
+    for episode in sensing['episodes_detail']:
+      assert episode['success'] == (episode['final_error_rad'] <= reorientation.TOLERANCE
+                                    and not episode['dropped'])
+      assert [axis for axis, _ in episode['planned_turns']] == ['z']
+
+
+def test_reorient_without_the_x_policy_says_what_to_train(tmp_path):
+  result = _reorient('--object', 'sphere', '--x_run', str(tmp_path / 'gait_sphere_x'))
+  assert result.returncode == 2
+  assert 'no run directory' in result.stderr and 'train the axis policies first' in result.stderr
+  assert 'Traceback' not in result.stderr
