@@ -44,6 +44,7 @@ _OBSERVATIONS = flags.DEFINE_list('observations', ['q', 'q_d', 'c', 't_n', 'n_ha
 _SGS_SECTOR = flags.DEFINE_float('sgs_sector', 120.0, 'Width (degrees) of each finger\'s sector of the SGS annulus (the task\'s default is 40; 72 splits the whole annulus among the five fingers): sectors wider than that overlap and stagger the fingers\' rolls, so that one finger reaches its limit while the others still have range, the state in which a gait lifts it.')
 _ACTION_SCALE = flags.DEFINE_float('action_scale', task_module.ACTION_SCALE, 'Set-point change (rad) per control step at action 1 (the task\'s default: 1 rad/s).')
 _DROP_PENALTY = flags.DEFINE_float('drop_penalty', 50.0, 'Reward lost on the step that drops the object (0: the paper\'s eq. 2 alone; see docs/lab.md).')
+_PHYSICS = flags.DEFINE_string('physics', '', 'MuJoCo step and solver settings that differ from every task\'s default (dmgait.task.PHYSICS, 10 ms steps), as key=value pairs: timestep=0.005,iterations=50.')
 _RUN_DIR = flags.DEFINE_string('run_dir', None, 'Where the run lives; default runs/<task>.')
 _RESUME = flags.DEFINE_bool('resume', False, 'Continue the run in --run_dir from its last checkpoint.')
 _RAY_ADDRESS = flags.DEFINE_string('ray_address', None, 'An existing Ray cluster; default a local one.')
@@ -73,10 +74,14 @@ def main(argv):
   elif checkpoints.list_checkpoints(run_dir / 'checkpoints'):
     cli.fail(f'{run_dir} already holds a run; pass --resume or another --run_dir')
   else:
+    try:
+      physics = task_module.PhysicsOptions.of(task_module.parse_physics(_PHYSICS.value))
+    except ValueError as e:
+      cli.fail(f'--physics: {e}')
     settings = dict(task=_TASK.value, init=_INIT.value, seed=_SEED.value,
                     drop_penalty=_DROP_PENALTY.value, action_scale=_ACTION_SCALE.value,
                     sgs_sector_deg=_SGS_SECTOR.value, observations=list(_OBSERVATIONS.value),
-                    physics=dataclasses.asdict(task_module.PHYSICS), num_steps=_NUM_STEPS.value,
+                    physics=dataclasses.asdict(physics), num_steps=_NUM_STEPS.value,
                     num_workers=_NUM_WORKERS.value)
 
   # 2. The task and the config, checked before any worker starts; a missing

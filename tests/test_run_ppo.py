@@ -99,18 +99,21 @@ def test_a_run_with_a_privileged_value_and_a_finger_shared_policy_trains_and_eva
   assert 'rotation_rad_median' in json.loads(result.stdout.strip().splitlines()[-1])
 
 
-def test_a_run_with_wide_sectors_and_an_action_scale_evaluates_as_trained(tmp_path):
+def test_a_run_with_wide_sectors_an_action_scale_and_its_physics_evaluates_as_trained(
+    tmp_path):
   run_dir = tmp_path / 'run'
   result = run('run_ppo.py', '--num_steps', '512', '--num_workers', '1', '--run_dir',
-               str(run_dir), '--sgs_sector', '72', '--action_scale', '0.04', *TINY)
+               str(run_dir), '--sgs_sector', '72', '--action_scale', '0.04', '--physics',
+               'timestep=0.005', *TINY)
   assert result.returncode == 0, result.stderr[-3000:]
   settings = json.loads((run_dir / 'config.json').read_text())
   assert settings['sgs_sector_deg'] == 72
+  physics = dict(dataclasses.asdict(task_module.PHYSICS), timestep=0.005)
   # Evaluation starts from the run's SGS, with the run's action bound and physics.
   assert loading.task_kwargs(settings) == dict(
       init='sgs', observations=tuple(settings['observations']),
       drop_penalty=settings['drop_penalty'], action_scale=0.04,
-      sector=pytest.approx(np.deg2rad(72)), physics=dataclasses.asdict(task_module.PHYSICS))
+      sector=pytest.approx(np.deg2rad(72)), physics=physics)
   assert 'sector' not in loading.task_kwargs(settings, 'fixed')
   result = run('evaluate.py', '--run', str(run_dir), '--episodes', '1', '--json')
   assert result.returncode == 0, result.stderr[-3000:]
@@ -153,6 +156,8 @@ def test_bad_input_gives_one_line_errors(tmp_path):
                       str(tmp_path / 'i')), 'finger_index needs the finger-shared policy')
   _one_line_error(run('run_ppo.py', '--policy_lag', '2', '--run_dir', str(tmp_path / 'j')),
                   'policy_lag must be 0 (collect, then learn) or 1')
+  _one_line_error(run('run_ppo.py', '--physics', 'timestep=0.003', '--run_dir',
+                      str(tmp_path / 'k')), '--physics: physics timestep must divide')
   _one_line_error(run('run_ppo.py', '--resume', '--run_dir', str(tmp_path / 'missing')),
                   'no run directory')
   _one_line_error(run('evaluate.py', '--run', str(tmp_path / 'missing')), 'no run directory')
