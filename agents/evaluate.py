@@ -26,6 +26,7 @@ import numpy as np
 
 from agents.ppo import checkpoints
 from agents.ppo import evaluation
+from dmgait import frames
 from dmgait import task as task_module
 
 _RUN = flags.DEFINE_string('run', None, 'Run directory written by run_ppo.py.')
@@ -41,7 +42,7 @@ _PERTURBATION_RATE = flags.DEFINE_float('perturbation_rate', 10.0, 'How often th
 _JSON = flags.DEFINE_bool('json', False, 'Print one JSON object instead of a table.')
 _VIDEO = flags.DEFINE_string('video', None, 'Write the first episode as an mp4 here.')
 _VIDEO_SECONDS = flags.DEFINE_float('video_seconds', 30.0, 'Longest video, in simulated seconds.')
-_CAMERA = flags.DEFINE_enum('camera', 'close', ['close', 'top'], 'Camera of the video; the task\'s axis is drawn in.')
+_CAMERA = flags.DEFINE_enum('camera', 'close', list(frames.CAMERAS), 'Camera of the video; the task\'s axis is drawn in.')
 
 
 

@@ -12,6 +12,9 @@ import numpy as np
 from dmgait import grasp
 
 HEIGHT, WIDTH = 480, 640
+# The arena's cameras: 'close' looks at the grasp from above the hand's +x, -y
+# side, 'top' down -z (a turn about z turns in its frame), 'side' along -x.
+CAMERAS = ('close', 'top', 'side')
 # The arrow starts just outside the largest object and points away from it.
 _ARROW_FROM, _ARROW_TO = 0.045, 0.11  # m along k from the grasp centre.
 _ARROW_RGBA = np.array([0.15, 0.45, 0.95, 0.8], np.float32)

@@ -24,7 +24,7 @@ _ACTIONS = flags.DEFINE_enum(
     'Zero actions hold the grasp; random ones are uniform; scripted is the '
     'scripted finger gait (z-axis tasks, --init fixed).')
 _SECONDS = flags.DEFINE_float('seconds', 5.0, 'Simulated seconds to record.')
-_CAMERA = flags.DEFINE_enum('camera', 'close', ['close', 'top'], 'MJCF camera to film.')
+_CAMERA = flags.DEFINE_enum('camera', 'close', list(frames.CAMERAS), 'MJCF camera to film.')
 _INIT = flags.DEFINE_enum('init', 'sgs', ['sgs', 'fixed'], 'Initial state distribution.')
 _SEED = flags.DEFINE_integer('seed', 0, 'Seed of the episode and the random actions.')
 _SIZE = flags.DEFINE_list('size', [str(frames.HEIGHT), str(frames.WIDTH)], 'Frame height,width in pixels.')

@@ -34,3 +34,15 @@ def test_the_axis_is_named_for_the_caption():
   assert frames.axis_name((0.0, 0.0, 1.0)) == '+z'
   assert frames.axis_name((-1.0, 0.0, 0.0)) == '-x'
   assert frames.axis_name((0.6, 0.8, 0.0)) == '[0.6, 0.8, 0.0]'
+
+
+@pytest.mark.parametrize('camera', frames.CAMERAS)
+def test_every_camera_sees_the_object(make_env, camera):
+  env = make_env('gait_sphere_x')
+  env.reset()
+  segmentation = env.physics.render(frames.HEIGHT, frames.WIDTH, camera_id=camera,
+                                    segmentation=True)
+  body = env.physics.model.geom_bodyid[segmentation[..., 0].clip(0)]
+  seen = (segmentation[..., 1] == 5) & (body == env.task.object.body_id)  # 5: mjOBJ_GEOM.
+  assert seen.sum() > 2000, f'the {camera} camera shows {seen.sum()} pixels of the object'
+  assert frames.render(env.physics, env.task, camera).shape == (frames.HEIGHT, frames.WIDTH, 3)

@@ -23,5 +23,7 @@
     <light name="key" pos="0.3 -0.3 0.6" dir="-0.5 0.5 -1" castshadow="false"/>
     <camera name="close" pos="0.24 -0.24 0.24" xyaxes="0.707 0.707 0 -0.38 0.38 0.84" fovy="45"/>
     <camera name="top" pos="0 0 0.42" xyaxes="1 0 0 0 1 0" fovy="45"/>
+    <!-- Looks at the grasp along -x, from a little above: a turn about x turns in the frame. -->
+    <camera name="side" pos="0.3 0 0.2" xyaxes="0 1 0 -0.33 0 0.944" fovy="45"/>
   </worldbody>
 </mujoco>
