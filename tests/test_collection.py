@@ -1,5 +1,7 @@
 """The workers' batches: what each iteration collects, with and without policy lag, on Ray."""
 
+import dataclasses
+
 import jax
 import numpy as np
 import pytest
@@ -10,6 +12,7 @@ from agents.ppo import collection
 from agents.ppo import config as config_module
 from agents.ppo import networks
 from agents.ppo import normalization
+from tests import test_faults
 
 TASK, TASK_KWARGS = 'gait_sphere_z', dict(init='fixed', drop_penalty=50.0)
 CONFIG = config_module.PPOConfig(unroll_length=64, hidden_sizes=(16, 16))
@@ -84,3 +87,27 @@ def test_a_resumed_lagged_collection_starts_from_the_pending_variables(workers):
 def test_policy_lags_other_than_0_and_1_are_refused():
   with pytest.raises(ValueError, match='policy_lag must be 0 .* or 1 .* got 2'):
     config_module.PPOConfig(policy_lag=2)
+
+
+def test_training_episodes_are_cut_at_their_length_and_bootstrapped():
+  config = config_module.PPOConfig(unroll_length=100, hidden_sizes=(16, 16),
+                                   training_episode_seconds=1.0)
+  worker = collection.Worker('gait_sphere_z', dict(init='fixed'), config, seed=0, index=0)
+  variables = test_faults._variables(config)
+  result = worker.collect(variables, iteration=0)
+  episodes = result['episodes']
+  # 1 s of 50 ms steps: episodes of 20 steps, unless a drop ends one sooner.
+  assert len(episodes) >= 4
+  assert all(e['steps'] == 20 or e['dropped'] for e in episodes)
+  assert any(not e['dropped'] for e in episodes)
+  ends = np.flatnonzero(result['segment']['end'])
+  assert len(ends) >= 5 and ends[0] <= 19
+  # A cut is bootstrapped: its last reward holds the discounted value of what follows.
+  full = collection.Worker('gait_sphere_z', dict(init='fixed'), dataclasses.replace(
+      config, training_episode_seconds=0.0), seed=0, index=0).collect(variables, iteration=0)
+  assert not full['episodes']  # 100 steps of the task's own 30 s episode: none finished.
+  cut = ends[0]
+  assert result['segment']['reward'][cut] != full['segment']['reward'][cut]
+  np.testing.assert_allclose(result['segment']['reward'][:cut], full['segment']['reward'][:cut])
+  with pytest.raises(ValueError, match='training_episode_seconds must be > 0'):
+    config_module.PPOConfig(training_episode_seconds=-1.0)

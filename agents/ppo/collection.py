@@ -78,9 +78,12 @@ class Worker:
     os.environ.setdefault('MUJOCO_GL', 'osmesa')
     self._seed, self._index = seed, index
     # A divergence ends its episode, which is counted; the worker goes on.
+    environment_kwargs = dict(raise_exception_on_physics_error=False)
+    if config.training_episode_seconds:  # Cut with discount 1: bootstrapped.
+      environment_kwargs['time_limit'] = config.training_episode_seconds
     self._env = metrics.PhysicalMetrics(suite.load(
         'hand', task, task_kwargs=dict(task_kwargs, random=seed),
-        environment_kwargs=dict(raise_exception_on_physics_error=False)))
+        environment_kwargs=environment_kwargs))
     self._budget = StepBudget(self._env)
     keys = observation_keys(self._env) + privileged_keys(self._env, config)
     action_size = self._env.action_spec().shape[0]

@@ -54,6 +54,10 @@ class PPOConfig:
     privileged_value: the value MLP also sees what only a simulation knows (the
       object's pose and velocities, the reward's inputs), as MuJoCo Playground's
       in-hand tasks give their critics; the policy's inputs are unchanged.
+    training_episode_seconds: training episodes are cut after this much
+      simulated time and bootstrapped, as the step budget cuts one; 0 keeps
+      the task's own 30 s. Shorter episodes start more often from SGS grasps:
+      at 10 s a 4,096-step batch holds about 20 starts instead of 7.
   """
   unroll_length: int = 2048
   num_epochs: int = 10
@@ -74,6 +78,7 @@ class PPOConfig:
   initial_log_std: float = -1.0
   observation_clip: float = 10.0
   privileged_value: bool = False
+  training_episode_seconds: float = 0.0
 
   def __post_init__(self):
     if self.policy_lag not in (0, 1):
@@ -84,6 +89,9 @@ class PPOConfig:
       raise ValueError('unroll_length, num_epochs, num_minibatches and hidden_sizes must be '
                        f'>= 1, got {self.unroll_length}, {self.num_epochs}, '
                        f'{self.num_minibatches}, {self.hidden_sizes}')
+    if self.training_episode_seconds < 0:
+      raise ValueError('training_episode_seconds must be > 0, or 0 for the task\'s own, got '
+                       f'{self.training_episode_seconds}')
     if self.finger_index and not self.finger_shared:
       raise ValueError('finger_index needs the finger-shared policy (finger_shared)')
 
