@@ -125,9 +125,9 @@ def main(argv):
   except checkpoints.CheckpointError as e:
     cli.fail(f'{e}; train the axis policies first (docs/results.md)')
   env = make_env(settings)
-  keys = collection.observation_keys(env)
+  keys, action_size = collection.observation_keys(env), env.action_spec().shape[0]
   env.close()
-  actors = {axis: loading.greedy_actor(config, saved, keys, 15)
+  actors = {axis: loading.greedy_actor(config, saved, keys, action_size)
             for axis, (config, saved) in policies.items()}
   results, video = {}, []
   for sensing in _SENSING.value:
