@@ -114,3 +114,16 @@ def test_the_policy_is_shared_by_default_exactly_where_the_symmetry_holds(domain
   else:
     with pytest.raises(ValueError, match=f'needs a z-axis task.*{task_name}'):
       fingers.finger_shared_for(True, axis, task_name)
+
+
+@pytest.mark.parametrize('finger_shared', [False, True])
+def test_the_actors_flattener_is_flatten(finger_shared):
+  env = suite.load('hand', 'gait_sphere_z', task_kwargs=dict(random=1))
+  flattener = acting.Flattener(KEYS, finger_shared)
+  timestep = env.reset()
+  for _ in range(5):  # States with and without contacts, after the first one built it.
+    flat = flattener(timestep.observation)
+    np.testing.assert_allclose(flat, acting.flatten(timestep.observation, KEYS, finger_shared),
+                               rtol=1e-12, atol=1e-15)
+    timestep = env.step(np.full(15, 0.8))
+  assert np.any(np.asarray(timestep.observation['hand/fingertip_contact_positions']))

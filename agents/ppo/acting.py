@@ -40,19 +40,50 @@ def flatten(observation, keys, finger_shared=False):
                         [np.ravel(observation[k]) for k in keys if k not in hand])
 
 
+class Flattener:
+  """`flatten` for one set of keys, at an actor's every step.
+
+  Turning vectors into the fingers' frames and reordering them by finger is
+  linear, so with `finger_shared` it is one product with a matrix made once
+  from `flatten` itself: a few microseconds a step instead of a dozen.
+  """
+
+  def __init__(self, keys, finger_shared=False):
+    self._keys, self._finger_shared = tuple(keys), finger_shared
+    self._matrix = None
+
+  def __call__(self, observation):
+    raw = np.concatenate([np.ravel(observation[k]) for k in self._keys])
+    if not self._finger_shared:
+      return raw
+    if self._matrix is None or self._matrix.shape[1] != raw.size:
+      self._matrix = self._linear_map(observation, raw.size)
+    return self._matrix @ raw
+
+  def _linear_map(self, observation, size):
+    shapes = [np.shape(observation[k]) for k in self._keys]
+    ends = np.cumsum([int(np.prod(shape)) for shape in shapes])
+    columns = []
+    for unit in np.eye(size):
+      parts = np.split(unit, ends[:-1])
+      columns.append(flatten({k: part.reshape(shape) for k, part, shape in
+                              zip(self._keys, parts, shapes)}, self._keys, True))
+    return np.stack(columns, axis=1)
+
+
 class PPOActor(core.Actor):
   """Samples from the Gaussian policy with seeded numpy noise."""
 
   def __init__(self, config, observation_keys, action_size, variable_source, seed,
                deterministic=False):
     self._config = config
-    self._keys = tuple(observation_keys)
+    self._flatten = Flattener(observation_keys, config.finger_shared)
     self._action_size = action_size
     self._source = variable_source
     self._rng = np.random.RandomState(seed)
     self._deterministic = deterministic
     self._policy = None
-    self._statistics = None
+    self._normalize = None  # The observation normaliser of the latest variables.
     self.clear()
 
   def seed(self, seed):
@@ -64,15 +95,11 @@ class PPOActor(core.Actor):
                     ('observation', 'action', 'log_prob', 'value', 'reward', 'end')}
 
   def _normalized(self, observation):
-    return self._statistics.normalize(
-        self._flatten(observation), self._config.observation_clip)
-
-  def _flatten(self, observation):
-    return flatten(observation, self._keys, self._config.finger_shared)
+    return self._normalize(self._flatten(observation))
 
   def select_action(self, observation):
     flat = self._flatten(observation)
-    normalized = self._statistics.normalize(flat, self._config.observation_clip)
+    normalized = self._normalize(flat)
     mean = self._policy.mean(normalized)
     if self._deterministic:
       return mean
@@ -104,9 +131,10 @@ class PPOActor(core.Actor):
 
   def update(self, wait=False):
     del wait  # Variables are always fetched synchronously.
-    params, self._statistics, self._return_statistics = self._source.get_variables(
+    params, statistics, self._return_statistics = self._source.get_variables(
         VARIABLE_NAMES)
     self._policy = numpy_policy.NumpyPolicy(params, self._config.finger_shared,
                                             self._config.finger_index)
     if self._deterministic:  # Acting alone needs only the policy's inputs.
-      self._statistics = self._statistics.head(self._policy.input_size)
+      statistics = statistics.head(self._policy.input_size)
+    self._normalize = statistics.normalizer(self._config.observation_clip)

@@ -45,4 +45,15 @@ class RunningStatistics(NamedTuple):
     return RunningStatistics(self.count, self.mean[:size], self.m2[:size])
 
   def normalize(self, x, clip):
-    return np.clip((x - self.mean) / self.std, -clip, clip)
+    return self.normalizer(clip)(x)
+
+  def normalizer(self, clip):
+    """`normalize` with the standard deviation taken once: for an actor's every step."""
+    mean, std = self.mean, self.std
+
+    def normalize(x):
+      y = np.subtract(x, mean)
+      np.divide(y, std, out=y)
+      np.maximum(y, -clip, out=y)
+      return np.minimum(y, clip, out=y)
+    return normalize

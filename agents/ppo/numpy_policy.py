@@ -10,7 +10,10 @@ from agents.ppo import fingers
 
 
 def _elu(x):
-  return np.where(x > 0, x, np.expm1(np.minimum(x, 0)))
+  # expm1(min(x, 0)) is 0 where x > 0 and at least x elsewhere (e^x >= 1 + x),
+  # so the max is elu: three ufuncs on the small arrays, half np.where's time.
+  out = np.expm1(np.minimum(x, 0.0))
+  return np.maximum(out, x, out=out)
 
 
 def _mlp(layers, x, activate_final=False):
