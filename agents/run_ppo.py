@@ -128,7 +128,8 @@ def main(argv):
                           pending_variables=batches.pending_variables),
                      keep=_KEEP_CHECKPOINTS.value)
     run_logs.plot(run_dir / 'metrics.csv', run_dir / 'learning_curve.png',
-                  f'{settings["task"]} ({settings["init"]})')
+                  f'{settings["task"]} ({settings["init"]})',
+                  config.training_episode_seconds or task_module.TIME_LIMIT)
 
   # 4. Train: collect, learn, log; checkpoint every few iterations.
   from tqdm import tqdm  # pylint: disable=g-import-not-at-top

@@ -72,8 +72,8 @@ def read(path):
     return list(csv.DictReader(f))
 
 
-def plot(csv_path, png_path, title):
-  """Writes the learning curve: return and radians turned per episode vs steps."""
+def plot(csv_path, png_path, title, episode_seconds):
+  """Writes the learning curve: return and radians turned per training episode vs steps."""
   import matplotlib  # pylint: disable=g-import-not-at-top
   matplotlib.use('Agg')
   from matplotlib import pyplot  # pylint: disable=g-import-not-at-top
@@ -81,7 +81,8 @@ def plot(csv_path, png_path, title):
   steps = [int(r['env_steps']) / 1e6 for r in rows]
   figure, (top, bottom) = pyplot.subplots(2, 1, figsize=(7, 6), sharex=True)
   for axis, key, label in ((top, 'episode_return', 'episode return'),
-                           (bottom, 'rotation_rad', 'radians turned per episode')):
+                           (bottom, 'rotation_rad',
+                            f'radians turned per {episode_seconds:g} s episode')):
     values = [float(r[key]) for r in rows]
     axis.plot(steps, values, alpha=0.3, color='tab:blue')
     axis.plot(steps, smooth(values), color='tab:blue')
