@@ -4,13 +4,12 @@
 
 fig6: learning curves of the axis policies, as the paper's Fig. 6: episode
 return (top) and radians turned per episode (bottom) against environment
-steps, both per 30 s episode (the training episodes of a run that cut them
-shorter, `training_episode_seconds`, scaled up to 30 s), one column per axis (z: finger-gaiting, x: finger-pivoting), one colour
+steps, one column per axis (z: finger-gaiting, x: finger-pivoting), one colour
 per object, Stable Grasp Sampling solid and the fixed initial grasp dashed.
 It reads `runs/<task>/metrics.csv` and `runs/<task>_fixed/metrics.csv` for
 every task of those axes that has them, and writes `runs/figures/fig6.png` and
 `fig6.json`: per run, the steps at which the smoothed training rotation first
-passed a full turn per 30 s (the "click"), and the final return and
+passed a full turn per episode (the "click"), and the final return and
 radians (the mean of the last 5 % of iterations).
 
 fig7: robustness, as the paper's Fig. 7: the z-axis policies of the cube and
@@ -44,12 +43,10 @@ from agents import cli  # pylint: disable=g-import-not-at-top,g-bad-import-order
 from absl import app  # pylint: disable=g-import-not-at-top
 from absl import flags
 
-from agents.ppo import config as config_module
 from agents.ppo import run_logs
 from agents.ppo import studies
 from dmgait import atomic
 from dmgait import objects
-from dmgait import task as task_module
 
 _RUNS = flags.DEFINE_string('runs', 'runs', 'Where the runs live, one directory per task.')
 _OUT = flags.DEFINE_string('out', 'runs/figures', 'Where the figure and its numbers go.')
@@ -61,24 +58,17 @@ _AXES = (('z', 'finger-gaiting about z'), ('x', 'finger-pivoting about x'))
 _INITS = (('', 'SGS', '-'), ('_fixed', 'fixed', '--'))
 
 
-def curve(rows, key, scale=1.0):
-  """(steps in millions, smoothed values * scale) of a metrics column, empty rows left out."""
+def curve(rows, key):
+  """(steps in millions, smoothed values) of a metrics column, empty rows left out."""
   kept = [r for r in rows if r.get(key) not in (None, '', 'nan')]
   return ([int(r['env_steps']) / 1e6 for r in kept],
-          run_logs.smooth([scale * float(r[key]) for r in kept]))
+          run_logs.smooth([float(r[key]) for r in kept]))
 
 
-def episode_scale(run_dir):
-  """The task's episode over the run's training episode: its curves' factor to 30 s."""
-  settings = json.loads((pathlib.Path(run_dir) / 'config.json').read_text())
-  seconds = config_module.from_json(settings['ppo']).training_episode_seconds
-  return task_module.TIME_LIMIT / seconds if seconds else 1.0
-
-
-def summary(rows, scale=1.0):
-  """Steps to the click, and the final return and radians per 30 s, of a run's rows."""
-  steps, rotation = curve(rows, 'rotation_rad', scale)
-  _, returns = curve(rows, 'episode_return', scale)
+def summary(rows):
+  """Steps to the click, and the final return and radians, of a run's rows."""
+  steps, rotation = curve(rows, 'rotation_rad')
+  _, returns = curve(rows, 'episode_return')
   click = next((s for s, r in zip(steps, rotation) if r >= 2 * math.pi), None)
   tail = max(1, len(rotation) // 20)
   return dict(env_steps=int(round(steps[-1] * 1e6)) if steps else 0,
@@ -121,20 +111,16 @@ def fig6(runs, out):
         if not path.is_file():
           continue
         try:
-          scale = episode_scale(path.parent)
-        except (OSError, KeyError, ValueError, TypeError) as e:
-          cli.fail(f'{path.parent} has no readable config.json of run_ppo.py ({e})')
-        try:
           rows = run_logs.read(path)
-          numbers[name] = dict(summary(rows, scale), episode_scale=scale)
+          numbers[name] = summary(rows)
           for panel, key in ((top, 'episode_return'), (bottom, 'rotation_rad')):
-            panel.plot(*curve(rows, key, scale), style, color=colours[shape],
+            panel.plot(*curve(rows, key), style, color=colours[shape],
                        label=f'{shape} ({label})')
         except (KeyError, ValueError) as e:
           cli.fail(f'{path} is not a metrics.csv of run_ppo.py ({e})')
     top.set_title(title)
-    top.set_ylabel('return per 30 s episode')
-    bottom.set_ylabel('radians turned per 30 s')
+    top.set_ylabel('episode return')
+    bottom.set_ylabel('radians turned per episode')
     bottom.set_xlabel('environment steps (millions)')
     bottom.axhline(2 * math.pi, color='grey', lw=0.8, ls=':')
     if not top.lines:
@@ -267,10 +253,10 @@ def fig9(runs, out):
     try:
       settings = json.loads((run / 'config.json').read_text())
       trained, task = tuple(settings['observations']), settings['task']
-      rows, scale = run_logs.read(run / 'metrics.csv'), episode_scale(run)
-      numbers[number] = dict(observations=list(observations),
-                             curve=curve(rows, 'episode_return', scale), **summary(rows, scale))
-    except (OSError, KeyError, ValueError, TypeError) as e:
+      rows = run_logs.read(run / 'metrics.csv')
+      numbers[number] = dict(observations=list(observations), curve=curve(rows, 'episode_return'),
+                             **summary(rows))
+    except (OSError, KeyError, ValueError) as e:
       cli.fail(f'{run} is not a run of run_ppo.py ({e})')
     if task != studies.ABLATION_TASK:
       cli.fail(f'{run} trained on {task}, but the ablations are of {studies.ABLATION_TASK}')

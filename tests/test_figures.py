@@ -7,8 +7,6 @@ import shutil
 import subprocess
 import sys
 
-import pytest
-
 from agents.ppo import run_logs
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -24,19 +22,12 @@ def test_fig6_plots_each_run_and_finds_its_click(tmp_path):
   runs = tmp_path / 'runs'
   for name in ('gait_sphere_z', 'gait_sphere_z_fixed'):
     (runs / name).mkdir(parents=True)
-    for small in ('metrics.csv', 'config.json'):
-      shutil.copy(os.path.join(ROOT, 'runs', name, small), runs / name)
-  # The same curve, as if trained on 10 s episodes: fig6 shows it per 30 s.
-  (runs / 'gait_cube_z').mkdir()
-  shutil.copy(runs / 'gait_sphere_z' / 'metrics.csv', runs / 'gait_cube_z')
-  settings = json.loads((runs / 'gait_sphere_z' / 'config.json').read_text())
-  settings['ppo']['training_episode_seconds'] = 10.0
-  (runs / 'gait_cube_z' / 'config.json').write_text(json.dumps(settings))
+    shutil.copy(os.path.join(ROOT, 'runs', name, 'metrics.csv'), runs / name)
   result = _figures('fig6', '--runs', str(runs), '--out', str(tmp_path / 'figures'))
   assert result.returncode == 0, result.stderr[-2000:]
   assert (tmp_path / 'figures' / 'fig6.png').stat().st_size > 10000
   numbers = json.loads((tmp_path / 'figures' / 'fig6.json').read_text())
-  assert set(numbers) == {'gait_sphere_z', 'gait_sphere_z_fixed', 'gait_cube_z'}
+  assert set(numbers) == {'gait_sphere_z', 'gait_sphere_z_fixed'}
   rows = run_logs.read(runs / 'gait_sphere_z' / 'metrics.csv')
   rotation = run_logs.smooth([float(r['rotation_rad']) for r in rows])
   first = next(i for i, r in enumerate(rotation) if r >= 2 * math.pi)
@@ -44,16 +35,6 @@ def test_fig6_plots_each_run_and_finds_its_click(tmp_path):
   assert rotation[first - 1] < 2 * math.pi  # Not before it.
   assert numbers['gait_sphere_z']['final_rotation_rad'] > 2 * math.pi
   assert 'gait_sphere_z_fixed' in result.stdout
-  scaled = numbers['gait_cube_z']
-  assert scaled['episode_scale'] == 3.0 and numbers['gait_sphere_z']['episode_scale'] == 1.0
-  assert scaled['final_rotation_rad'] == pytest.approx(
-      3 * numbers['gait_sphere_z']['final_rotation_rad'])
-  first = next(i for i, r in enumerate(rotation) if 3 * r >= 2 * math.pi)
-  assert scaled['steps_to_click'] == int(rows[first]['env_steps'])
-  assert scaled['steps_to_click'] < numbers['gait_sphere_z']['steps_to_click']
-  (runs / 'gait_cube_z' / 'config.json').unlink()
-  result = _figures('fig6', '--runs', str(runs), '--out', str(tmp_path / 'figures'))
-  assert result.returncode == 2 and 'has no readable config.json' in result.stderr
 
 
 def test_fig6_without_runs_is_a_one_line_error(tmp_path):
