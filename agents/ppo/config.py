@@ -57,7 +57,9 @@ class PPOConfig:
     training_episode_seconds: training episodes are cut after this much
       simulated time and bootstrapped, as the step budget cuts one; 0 keeps
       the task's own 30 s. Shorter episodes start more often from SGS grasps:
-      at 10 s a 4,096-step batch holds about 20 starts instead of 7.
+      at 10 s a 4,096-step batch holds about 20 starts instead of 7. The
+      sphere found its gait with 2 seeds of 5 at 10 s, with none of 3 at 30 s
+      on the same code (docs/results.md). Evaluation keeps 30 s.
   """
   unroll_length: int = 2048
   num_epochs: int = 10
@@ -78,7 +80,7 @@ class PPOConfig:
   initial_log_std: float = -1.0
   observation_clip: float = 10.0
   privileged_value: bool = False
-  training_episode_seconds: float = 0.0
+  training_episode_seconds: float = 10.0
 
   def __post_init__(self):
     if self.policy_lag not in (0, 1):
@@ -151,8 +153,13 @@ def from_flags(**values):
   return PPOConfig(**dict(kwargs, **values))
 
 
+# Fields added after runs were recorded without them, with the value those
+# runs used: a run resumes and evaluates as it was trained.
+ADDED = dict(training_episode_seconds=0.0)
+
+
 def from_json(values):
   """The PPOConfig of a config.json's `ppo` entry (JSON turns tuples into lists)."""
-  values = {k: v for k, v in dict(values).items() if k not in RETIRED}
+  values = {k: v for k, v in dict(ADDED, **values).items() if k not in RETIRED}
   tuples = {f.name for f in dataclasses.fields(PPOConfig) if isinstance(f.default, tuple)}
   return PPOConfig(**{k: tuple(v) if k in tuples else v for k, v in values.items()})
