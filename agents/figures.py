@@ -9,8 +9,9 @@ per object, Stable Grasp Sampling solid and the fixed initial grasp dashed.
 It reads `runs/<task>/metrics.csv` and `runs/<task>_fixed/metrics.csv` for
 every task of those axes that has them, and writes `runs/figures/fig6.png` and
 `fig6.json`: per run, the steps at which the smoothed training rotation first
-passed a full turn per episode (the "click"), and the final return and
-radians (the mean of the last 5 % of iterations).
+passed the click (`run_logs.click_threshold` of its training episodes: a turn
+per 30 s, at least half a turn), and the final return and radians (the mean
+of the last 5 % of iterations).
 
 fig7: robustness, as the paper's Fig. 7: the z-axis policies of the cube and
 the sphere (`runs/gait_{cube,sphere}_z`, and `..._no_qd` trained without q_d)
@@ -43,10 +44,12 @@ from agents import cli  # pylint: disable=g-import-not-at-top,g-bad-import-order
 from absl import app  # pylint: disable=g-import-not-at-top
 from absl import flags
 
+from agents.ppo import config as config_module
 from agents.ppo import run_logs
 from agents.ppo import studies
 from dmgait import atomic
 from dmgait import objects
+from dmgait import task as task_module
 
 _RUNS = flags.DEFINE_string('runs', 'runs', 'Where the runs live, one directory per task.')
 _OUT = flags.DEFINE_string('out', 'runs/figures', 'Where the figure and its numbers go.')
@@ -65,13 +68,20 @@ def curve(rows, key):
           run_logs.smooth([float(r[key]) for r in kept]))
 
 
-def summary(rows):
+def episode_seconds(settings):
+  """The length of a run's training episodes, from its config.json."""
+  return config_module.from_json(settings['ppo']).training_episode_seconds or task_module.TIME_LIMIT
+
+
+def summary(rows, seconds):
   """Steps to the click, and the final return and radians, of a run's rows."""
   steps, rotation = curve(rows, 'rotation_rad')
   _, returns = curve(rows, 'episode_return')
-  click = next((s for s, r in zip(steps, rotation) if r >= 2 * math.pi), None)
+  threshold = run_logs.click_threshold(seconds)
+  click = next((s for s, r in zip(steps, rotation) if r >= threshold), None)
   tail = max(1, len(rotation) // 20)
   return dict(env_steps=int(round(steps[-1] * 1e6)) if steps else 0,
+              training_episode_seconds=seconds, click_rad=threshold,
               steps_to_click=None if click is None else int(round(click * 1e6)),
               final_return=sum(returns[-tail:]) / tail if returns else None,
               final_rotation_rad=sum(rotation[-tail:]) / tail if rotation else None)
@@ -112,17 +122,19 @@ def fig6(runs, out):
           continue
         try:
           rows = run_logs.read(path)
-          numbers[name] = summary(rows)
+          seconds = episode_seconds(json.loads((path.parent / 'config.json').read_text()))
+          numbers[name] = summary(rows, seconds)
           for panel, key in ((top, 'episode_return'), (bottom, 'rotation_rad')):
             panel.plot(*curve(rows, key), style, color=colours[shape],
                        label=f'{shape} ({label})')
-        except (KeyError, ValueError) as e:
-          cli.fail(f'{path} is not a metrics.csv of run_ppo.py ({e})')
+        except (OSError, KeyError, TypeError, ValueError) as e:
+          cli.fail(f'{path.parent} is not a run of run_ppo.py ({e})')
     top.set_title(title)
     top.set_ylabel('episode return')
-    bottom.set_ylabel('radians turned per episode')
+    bottom.set_ylabel('radians turned per training episode')
     bottom.set_xlabel('environment steps (millions)')
-    bottom.axhline(2 * math.pi, color='grey', lw=0.8, ls=':')
+    for threshold in {n['click_rad'] for name, n in numbers.items() if name.split('_')[2] == axis}:
+      bottom.axhline(threshold, color='grey', lw=0.8, ls=':')
     if not top.lines:
       top.text(0.5, 0.5, 'no runs yet', ha='center', transform=top.transAxes)
     for panel in (top, bottom):
@@ -255,7 +267,7 @@ def fig9(runs, out):
       trained, task = tuple(settings['observations']), settings['task']
       rows = run_logs.read(run / 'metrics.csv')
       numbers[number] = dict(observations=list(observations), curve=curve(rows, 'episode_return'),
-                             **summary(rows))
+                             **summary(rows, episode_seconds(settings)))
     except (OSError, KeyError, ValueError) as e:
       cli.fail(f'{run} is not a run of run_ppo.py ({e})')
     if task != studies.ABLATION_TASK:

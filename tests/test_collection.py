@@ -118,6 +118,6 @@ def test_a_run_recorded_before_cut_training_episodes_resumes_with_its_own():
   recorded = dataclasses.asdict(config_module.PPOConfig())
   del recorded['training_episode_seconds']
   assert config_module.from_json(recorded).training_episode_seconds == 0.0
-  assert config_module.PPOConfig().training_episode_seconds == 10.0
-  recorded['training_episode_seconds'] = 5.0
-  assert config_module.from_json(recorded).training_episode_seconds == 5.0
+  assert config_module.PPOConfig().training_episode_seconds == 5.0
+  recorded['training_episode_seconds'] = 10.0
+  assert config_module.from_json(recorded).training_episode_seconds == 10.0

@@ -7,6 +7,8 @@ import shutil
 import subprocess
 import sys
 
+import pytest
+
 from agents.ppo import run_logs
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -18,23 +20,40 @@ def _figures(*args):
                         env=dict(os.environ, PYTHONWARNINGS='ignore'))
 
 
+def test_the_click_is_past_any_twist_and_a_turn_per_30_s():
+  for seconds in (2.5, 5, 10, 30):  # A twist-and-hold turns the object about 2 rad.
+    assert run_logs.click_threshold(seconds) > 2.5
+  assert run_logs.click_threshold(30) == pytest.approx(2 * math.pi)
+  assert run_logs.click_threshold(60) == pytest.approx(4 * math.pi)
+
+
 def test_fig6_plots_each_run_and_finds_its_click(tmp_path):
   runs = tmp_path / 'runs'
   for name in ('gait_sphere_z', 'gait_sphere_z_fixed'):
     (runs / name).mkdir(parents=True)
-    shutil.copy(os.path.join(ROOT, 'runs', name, 'metrics.csv'), runs / name)
+    for file in ('metrics.csv', 'config.json'):
+      shutil.copy(os.path.join(ROOT, 'runs', name, file), runs / name)
   result = _figures('fig6', '--runs', str(runs), '--out', str(tmp_path / 'figures'))
   assert result.returncode == 0, result.stderr[-2000:]
   assert (tmp_path / 'figures' / 'fig6.png').stat().st_size > 10000
   numbers = json.loads((tmp_path / 'figures' / 'fig6.json').read_text())
   assert set(numbers) == {'gait_sphere_z', 'gait_sphere_z_fixed'}
+  shipped = numbers['gait_sphere_z']
+  settings = json.loads((runs / 'gait_sphere_z' / 'config.json').read_text())
+  seconds = settings['ppo'].get('training_episode_seconds') or 30.0
+  assert shipped['training_episode_seconds'] == seconds
+  assert shipped['click_rad'] == run_logs.click_threshold(seconds)
   rows = run_logs.read(runs / 'gait_sphere_z' / 'metrics.csv')
   rotation = run_logs.smooth([float(r['rotation_rad']) for r in rows])
-  first = next(i for i, r in enumerate(rotation) if r >= 2 * math.pi)
-  assert numbers['gait_sphere_z']['steps_to_click'] == int(rows[first]['env_steps'])
-  assert rotation[first - 1] < 2 * math.pi  # Not before it.
-  assert numbers['gait_sphere_z']['final_rotation_rad'] > 2 * math.pi
+  first = next(i for i, r in enumerate(rotation) if r >= shipped['click_rad'])
+  assert shipped['steps_to_click'] == int(rows[first]['env_steps'])
+  assert rotation[first - 1] < shipped['click_rad']  # Not before it.
+  assert shipped['final_rotation_rad'] > shipped['click_rad']
   assert 'gait_sphere_z_fixed' in result.stdout
+  (runs / 'gait_sphere_z' / 'config.json').unlink()
+  result = _figures('fig6', '--runs', str(runs), '--out', str(tmp_path / 'figures'))
+  assert result.returncode == 2
+  assert 'gait_sphere_z is not a run of run_ppo.py' in result.stderr
 
 
 def test_fig6_without_runs_is_a_one_line_error(tmp_path):

@@ -57,9 +57,10 @@ class PPOConfig:
     training_episode_seconds: training episodes are cut after this much
       simulated time and bootstrapped, as the step budget cuts one; 0 keeps
       the task's own 30 s. Shorter episodes start more often from SGS grasps:
-      at 10 s a 4,096-step batch holds about 20 starts instead of 7. The
-      sphere found its gait with 2 seeds of 5 at 10 s, with none of 3 at 30 s
-      on the same code (docs/results.md). Evaluation keeps 30 s.
+      at 5 s a 4,096-step batch holds about 40 starts instead of 7, so more of
+      them start where a regrasp pays. The sphere found its gait with none of
+      3 seeds at 30 s, 2 of 5 at 10 s, and at 5 s on the seeds that failed at
+      10 s (docs/results.md). Evaluation keeps 30 s.
   """
   unroll_length: int = 2048
   num_epochs: int = 10
@@ -80,7 +81,7 @@ class PPOConfig:
   initial_log_std: float = -1.0
   observation_clip: float = 10.0
   privileged_value: bool = False
-  training_episode_seconds: float = 10.0
+  training_episode_seconds: float = 5.0
 
   def __post_init__(self):
     if self.policy_lag not in (0, 1):

@@ -72,6 +72,15 @@ def read(path):
     return list(csv.DictReader(f))
 
 
+def click_threshold(episode_seconds):
+  """Radians per training episode that mark the click: a turn per 30 s, at least half a turn.
+
+  A twist-and-hold turns the object about 2 rad before the fingers run out of
+  range, however long the episode; only a gait passes half a turn in one.
+  """
+  return max(math.pi, 2 * math.pi * episode_seconds / 30)
+
+
 def plot(csv_path, png_path, title, episode_seconds):
   """Writes the learning curve: return and radians turned per training episode vs steps."""
   import matplotlib  # pylint: disable=g-import-not-at-top
@@ -94,7 +103,8 @@ def plot(csv_path, png_path, title, episode_seconds):
   if tips:
     bottom.plot([x for x, _ in tips], smooth([v for _, v in tips]), color='tab:green',
                 label='... by fingertips only')
-  bottom.axhline(2 * math.pi, color='tab:red', ls='--', lw=1, label='one turn')
+  bottom.axhline(click_threshold(episode_seconds), color='tab:red', ls='--', lw=1,
+                 label='the click')
   bottom.legend(loc='upper left')
   bottom.set_xlabel('environment steps (millions)')
   top.set_title(title)
