@@ -6,12 +6,14 @@ import os
 import subprocess
 import sys
 
+import mujoco
 import numpy as np
 import pytest
 
 from agents import sequencer as sequencer_module
 from agents.ppo import collection
 from agents.ppo import loading
+from dmgait import geometry
 from dmgait import reorientation
 from dmgait import suite
 from dmgait import task as task_module
@@ -55,12 +57,22 @@ def test_a_plan_is_the_quickest_at_the_rates():
 
 
 def _sphere_sequencer(sensing, rate=0.9):
-  """The shipped sphere policy as the z turn, from the fixed grasp (no bank to build)."""
+  """The shipped sphere policy as the z turn, from an SGS grasp it holds.
+
+  (It drops about one start in ten within the first second; this test is of
+  the sequencer, so its seed is one of the others.)
+  """
   settings, config, saved = loading.load_run(SPHERE_Z)
   env = suite.load('hand', 'reorient_sphere', task_kwargs=loading.task_kwargs(
-      settings, 'fixed', targets='z', random=0))
+      settings, targets='z', random=2))
   actor = loading.greedy_actor(config, saved, collection.observation_keys(env), 15)
   return env, sequencer_module.Sequencer(dict(z=actor), dict(z=rate), sensing)
+
+
+def _quaternion(matrix):
+  quaternion = np.zeros(4)
+  mujoco.mju_mat2Quat(quaternion, np.ravel(matrix))
+  return quaternion
 
 
 @pytest.mark.parametrize('sensing', sequencer_module.SENSING)
@@ -73,14 +85,18 @@ def test_a_turn_lasts_until_the_object_turned_that_far_or_its_time_passed(sensin
   # axis, so that success cannot end the episode first.
   sequencer.turns = [['z', 1.5]]
   env.task.set_target(env.physics, reorientation.turn_matrix('x', math.pi / 2) @ start)
-  steps = 0
+  steps, turned, before = 0, 0.0, _quaternion(start)
   while not sequencer.turns_made and not timestep.last():
     action = sequencer.select_action(timestep.observation)
     timestep = env.step(action)
     sequencer.observe(action, timestep)
     steps += 1
+    # The turn about z as the metrics count it (the integral of w.k), which a
+    # tilt on the way does not enter.
+    after = _quaternion(env.task.object_orientation(env.physics))
+    turned += geometry.turn_about(np.array([0.0, 0.0, 1.0]), before, after)
+    before = after
   assert not timestep.last(), 'the sphere was dropped during the turn'
-  turned = reorientation.rotation_vector(env.task.object_orientation(env.physics) @ start.T)[2]
   if sensing == 'object':
     assert turned == pytest.approx(1.5, abs=0.15)
   else:  # Dead reckoning: 1.5 rad at 0.9 rad/s, whatever the object did.
