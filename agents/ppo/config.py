@@ -59,8 +59,8 @@ class PPOConfig:
       the task's own 30 s. Shorter episodes start more often from SGS grasps:
       at 5 s a 4,096-step batch holds about 40 starts instead of 7, so more of
       them start where a regrasp pays. The sphere found its gait with none of
-      3 seeds at 30 s, 2 of 5 at 10 s, and at 5 s on the seeds that failed at
-      10 s (docs/results.md). Evaluation keeps 30 s.
+      3 seeds at 30 s, 2 of 5 at 10 s and 5 of 5 at 5 s (docs/results.md).
+      Evaluation keeps 30 s.
   """
   unroll_length: int = 2048
   num_epochs: int = 10
