@@ -3,7 +3,9 @@ to the model, the observations or the loader that broke one would fail here.
 
 Every run directory `runs/gait_<object>_<axis>[_fixed]` with an `evaluation.json` is
 a shipped run. Each is evaluated as shipped, from its own initial states (SGS, or the
-fixed grasp for a baseline), for one episode of a fixed seed."""
+fixed grasp for a baseline), for one episode of a fixed seed. A policy gaits; a
+baseline, trained from one grasp, turns it as far as a twist goes for as long as
+its training episodes lasted (what it does after them it never learned)."""
 
 import json
 import math
@@ -27,16 +29,31 @@ def test_the_shipped_runs_are_found():
   assert {'gait_sphere_z', 'gait_sphere_z_fixed'} <= set(SHIPPED)
 
 
-@pytest.mark.parametrize('run_name', SHIPPED)
-def test_shipped_policy_turns_its_object_by_regrasping(run_name):
-  axis = re.fullmatch(r'gait_[a-z]+_([xyz]).*', run_name).group(1)
-  init = 'fixed' if run_name.endswith('_fixed') else 'sgs'
+def _evaluated(run_name, init):
   result = test_run_ppo.run('evaluate.py', '--run', os.path.join(RUNS, run_name),
                             '--init', init, '--episodes', '1', '--json')
   assert result.returncode == 0, result.stderr[-3000:]
-  metrics = json.loads(result.stdout.strip().splitlines()[-1])
+  return json.loads(result.stdout.strip().splitlines()[-1])
+
+
+@pytest.mark.parametrize('run_name', [n for n in SHIPPED if not n.endswith('_fixed')])
+def test_shipped_policy_turns_its_object_by_regrasping(run_name):
+  axis = re.fullmatch(r'gait_[a-z]+_([xyz])', run_name).group(1)
+  metrics = _evaluated(run_name, 'sgs')
   radians, regrasps = THRESHOLDS[axis]
   assert metrics['drop_rate'] == 0.0
   assert metrics['rotation_fingertips_rad_median'] > radians
   # ... by stepping the fingertips round it (the scripted gait makes 45 in 30 s).
   assert metrics['regrasps_median'] >= regrasps
+
+
+@pytest.mark.parametrize('run_name', [n for n in SHIPPED if n.endswith('_fixed')])
+def test_shipped_baseline_turns_its_grasp_for_as_long_as_it_trained(run_name):
+  settings = json.load(open(os.path.join(RUNS, run_name, 'config.json')))
+  trained = settings['ppo'].get('training_episode_seconds') or 30.0
+  metrics = _evaluated(run_name, 'fixed')
+  held = metrics['time_to_drop_s_mean'] or 30.0
+  assert held > trained
+  # Further than the grasp turns by itself (zero action: nothing).
+  mark = max((t for t in metrics['rotation_rad_median_by_time'] if float(t) <= trained), key=float)
+  assert metrics['rotation_rad_median_by_time'][mark] > 1.0
