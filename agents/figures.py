@@ -49,7 +49,6 @@ from agents.ppo import run_logs
 from agents.ppo import studies
 from dmgait import atomic
 from dmgait import objects
-from dmgait import task as task_module
 
 _RUNS = flags.DEFINE_string('runs', 'runs', 'Where the runs live, one directory per task.')
 _OUT = flags.DEFINE_string('out', 'runs/figures', 'Where the figure and its numbers go.')
@@ -70,7 +69,7 @@ def curve(rows, key):
 
 def episode_seconds(settings):
   """The length of a run's training episodes, from its config.json."""
-  return config_module.from_json(settings['ppo']).training_episode_seconds or task_module.TIME_LIMIT
+  return run_logs.episode_seconds(config_module.from_json(settings['ppo']))
 
 
 def summary(rows, seconds):
@@ -114,6 +113,7 @@ def fig6(runs, out):
   numbers = {}
   for column, (axis, title) in enumerate(_AXES):
     top, bottom = panels[0][column], panels[1][column]
+    clicks = set()  # The click thresholds of this axis's runs.
     for shape in objects.SHAPES:
       for suffix, label, style in _INITS:
         name = f'gait_{shape}_{axis}{suffix}'
@@ -124,6 +124,7 @@ def fig6(runs, out):
           rows = run_logs.read(path)
           seconds = episode_seconds(json.loads((path.parent / 'config.json').read_text()))
           numbers[name] = summary(rows, seconds)
+          clicks.add(numbers[name]['click_rad'])
           for panel, key in ((top, 'episode_return'), (bottom, 'rotation_rad')):
             panel.plot(*curve(rows, key), style, color=colours[shape],
                        label=f'{shape} ({label})')
@@ -133,7 +134,7 @@ def fig6(runs, out):
     top.set_ylabel('episode return')
     bottom.set_ylabel('radians turned per training episode')
     bottom.set_xlabel('environment steps (millions)')
-    for threshold in {n['click_rad'] for name, n in numbers.items() if name.split('_')[2] == axis}:
+    for threshold in clicks:
       bottom.axhline(threshold, color='grey', lw=0.8, ls=':')
     if not top.lines:
       top.text(0.5, 0.5, 'no runs yet', ha='center', transform=top.transAxes)

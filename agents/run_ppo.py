@@ -129,7 +129,7 @@ def main(argv):
                      keep=_KEEP_CHECKPOINTS.value)
     run_logs.plot(run_dir / 'metrics.csv', run_dir / 'learning_curve.png',
                   f'{settings["task"]} ({settings["init"]})',
-                  config.training_episode_seconds or task_module.TIME_LIMIT)
+                  run_logs.episode_seconds(config))
 
   # 4. Train: collect, learn, log; checkpoint every few iterations.
   from tqdm import tqdm  # pylint: disable=g-import-not-at-top

@@ -10,6 +10,7 @@ from acme.utils import loggers
 import numpy as np
 
 from dmgait import atomic
+from dmgait import task as task_module
 
 COLUMNS = (
     'iteration', 'env_steps', 'wall_time_s', 'steps_per_second', 'episodes',
@@ -72,13 +73,18 @@ def read(path):
     return list(csv.DictReader(f))
 
 
+def episode_seconds(config):
+  """The length of a PPOConfig's training episodes: its cut, or the task's own."""
+  return config.training_episode_seconds or task_module.TIME_LIMIT
+
+
 def click_threshold(episode_seconds):
   """Radians per training episode that mark the click: a turn per 30 s, at least half a turn.
 
   A twist-and-hold turns the object about 2 rad before the fingers run out of
   range, however long the episode; only a gait passes half a turn in one.
   """
-  return max(math.pi, 2 * math.pi * episode_seconds / 30)
+  return max(math.pi, 2 * math.pi * episode_seconds / task_module.TIME_LIMIT)
 
 
 def plot(csv_path, png_path, title, episode_seconds):
