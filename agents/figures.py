@@ -179,12 +179,17 @@ def _evaluation(run):
   return {key: evaluation[key] for key in _EVALUATION_KEYS}
 
 
+def _millions(steps):
+  """Steps as millions, or – where there are none (no click)."""
+  return '–' if steps is None else f'{steps / 1e6:.2f} M'
+
+
 def results_table(numbers):
   """fig6's numbers as the markdown table of docs/results.md, a line a run."""
   lines = ['| run | steps | click at (paper) | median / mean rad per 30 s | by fingertips | '
            'drops | regrasps | loop wall-clock |', '|---|---|---|---|---|---|---|---|']
   for run, n in numbers.items():
-    click = '–' if n['steps_to_click'] is None else f'{n["steps_to_click"] / 1e6:.2f} M'
+    click = _millions(n['steps_to_click'])
     if n['paper_click_steps_m']:
       low, high = n['paper_click_steps_m']
       click += f' ({low} M)' if low == high else f' ({low}–{high} M)'
@@ -301,40 +306,59 @@ def fig8(runs, out, episodes, seed, processes):
   return numbers
 
 
-def ablation_command(number):
-  """The command that trains ablation `number` (the paper's #number)."""
-  return (f'python agents/run_ppo.py --task {studies.ABLATION_TASK} --observations '
-          f'{",".join(studies.ABLATIONS[number])} --num_steps {studies.ABLATION_STEPS} '
-          f'--run_dir runs/ablations/{number}')
+def _ablation(runs, number):
+  """Ablation `number`'s trained stages: (task, rows, settings, offset) each, checked."""
+  stages, offset = [], 0
+  for name, task, _ in studies.ablation_runs(number):
+    run = pathlib.Path(runs) / name
+    if not (run / 'metrics.csv').is_file():
+      break
+    try:
+      settings = json.loads((run / 'config.json').read_text())
+      rows = run_logs.read(run / 'metrics.csv')
+      trained, source = tuple(settings['observations']), settings.get('init_from')
+      if settings['task'] != task:
+        cli.fail(f'{run} trained on {settings["task"]}, but this stage of ablation #{number} '
+                 f'is {task}')
+    except (OSError, KeyError, ValueError) as e:
+      cli.fail(f'{run} is not a run of run_ppo.py ({e})')
+    if set(trained) != set(studies.ABLATIONS[number]):
+      cli.fail(f'{run} trained with observations {",".join(trained)}, but ablation #{number} '
+               f'is {",".join(studies.ABLATIONS[number])}')
+    if stages and (source or {}).get('task') != stages[-1][0]:
+      cli.fail(f'{run} did not start from the {stages[-1][0]} stage before it '
+               f'(--init_from runs/{studies.ablation_runs(number)[len(stages) - 1][0]})')
+    if source:
+      offset = source['env_steps']
+    stages.append((task, rows, settings, offset))
+  return stages
 
 
 def fig9(runs, out):
-  """Draws Fig. 9 from `runs`/ablations/<n>/metrics.csv; returns its numbers."""
-  numbers = {}
+  """Draws Fig. 9 from the ablations' stages (`studies.ablation_runs`); returns its numbers.
+
+  Each panel is one observation set's learning curve over its stages, the
+  sphere's then the cube's; the table gives each stage's click and the last
+  stage's final return and radians.
+  """
+  numbers, curves = {}, {}
   for number, observations in studies.ABLATIONS.items():
-    run = pathlib.Path(runs) / 'ablations' / str(number)
-    if not (run / 'metrics.csv').is_file():
+    stages = _ablation(runs, number)
+    if not stages:
       continue
-    try:
-      settings = json.loads((run / 'config.json').read_text())
-      trained, task = tuple(settings['observations']), settings['task']
-      rows = run_logs.read(run / 'metrics.csv')
-      numbers[number] = dict(observations=list(observations), curve=curve(rows, 'episode_return'),
-                             **summary(rows, episode_seconds(settings)))
-    except (OSError, KeyError, ValueError) as e:
-      cli.fail(f'{run} is not a run of run_ppo.py ({e})')
-    if task != studies.ABLATION_TASK:
-      cli.fail(f'{run} trained on {task}, but the ablations are of {studies.ABLATION_TASK}')
-    if set(trained) != set(observations):
-      cli.fail(f'{run} trained with observations {",".join(trained)}, but ablation #{number} '
-               f'is {",".join(observations)}')
+    curves[number] = [(task, curve(rows, 'episode_return', offset))
+                      for task, rows, _, offset in stages]
+    numbers[number] = dict(observations=list(observations), stages={
+        task: summary(rows, episode_seconds(settings), offset)
+        for task, rows, settings, offset in stages})
   if not numbers:
-    cli.fail(f'no ablation runs in {runs}/ablations; train #1 with: {ablation_command(1)}')
+    cli.fail(f'no ablation runs in {runs}; train #2 with: '
+             + ' && '.join(studies.ablation_commands(2)))
   pyplot = _pyplot()
   components = ('q', 'q_d', 'c', 't_n', 'n_hat')
   figure, panels = pyplot.subplots(3, 4, figsize=(12, 10), sharex=True, sharey=True)
   for panel, (number, observations) in zip(panels.flat, studies.ABLATIONS.items()):
-    strip = panel.inset_axes([0.03, 0.82, 0.94, 0.14])
+    strip = panel.inset_axes([0.0, 1.02, 1.0, 0.12])  # Above the curves.
     strip.set_xlim(0, len(components))
     strip.set_ylim(0, 1)
     strip.set_xticks([i + 0.5 for i in range(len(components))], components, fontsize=7)
@@ -344,28 +368,34 @@ def fig9(runs, out):
       strip.axvline(i, color='grey', lw=0.8)
       if component in observations:
         strip.plot(i + 0.5, 0.5, 'o', color='0.2', ms=6)
-    panel.set_title(f'#{number}', pad=18)
+    panel.set_title(f'#{number}', pad=30)
     panel.grid(alpha=0.3)
-    if number in numbers:
-      panel.plot(*numbers[number]['curve'])
+    if number in curves:
+      for (task, (steps, returns)), colour in zip(curves[number], ('0.6', 'C0')):
+        panel.plot(steps, returns, color=colour, label=task)
     else:
       panel.text(0.5, 0.4, 'not trained', ha='center', transform=panel.transAxes)
   for panel in panels[:, 0]:
     panel.set_ylabel('average return')
   for panel in panels[-1]:
     panel.set_xlabel('million steps')
-  for n in numbers.values():
-    del n['curve']
+  panels.flat[0].legend(fontsize=7, loc='center right')
   _save(figure, numbers, out, 'fig9')
-  print(f'{"#":>3s} {"observations":24s} {"steps":>8s} {"click at":>9s} {"return":>7s} {"rad":>6s}')
+  tasks = [task for task, _ in studies.ABLATION_STAGES]
+  print(f'{"#":>3s} {"observations":24s} ' + ''.join(f'{"click, " + t:>22s}' for t in tasks)
+        + f' {"steps":>7s} {"return":>7s} {"rad":>6s}   (steps count every stage)')
   for number, observations in studies.ABLATIONS.items():
-    n = numbers.get(number)
-    if n is None:
-      print(f'{number:3d} {",".join(observations):24s} not trained: {ablation_command(number)}')
-      continue
-    click = '-' if n['steps_to_click'] is None else f'{n["steps_to_click"] / 1e6:.2f} M'
-    print(f'{number:3d} {",".join(observations):24s} {n["env_steps"] / 1e6:6.2f} M {click:>9s} '
-          f'{n["final_return"]:7.1f} {n["final_rotation_rad"]:6.2f}')
+    stages = numbers[number]['stages'] if number in numbers else {}
+    clicks = ''.join(f'{_millions(stages[t]["steps_to_click"]) if t in stages else "-":>22s}'
+                     for t in tasks)
+    line = f'{number:3d} {",".join(observations):24s} {clicks}'
+    if tasks[-1] in stages:
+      last = stages[tasks[-1]]
+      line += (f' {last["env_steps"] / 1e6:5.2f} M {last["final_return"]:7.1f} '
+               f'{last["final_rotation_rad"]:6.2f}')
+    else:
+      line += '   train: ' + ' && '.join(studies.ablation_commands(number)[len(stages):])
+    print(line)
   return numbers
 
 

@@ -131,25 +131,44 @@ def test_fig7_and_fig8_evaluate_the_shipped_policy_as_evaluate_does(tmp_path):
   assert 'not trained' in result.stdout
 
 
-def test_fig9_draws_each_ablation_and_checks_what_it_saw(tmp_path):
-  ablation = tmp_path / 'runs' / 'ablations' / '1'
-  ablation.mkdir(parents=True)
-  shutil.copy(os.path.join(ROOT, 'runs', 'gait_sphere_z', 'metrics.csv'), ablation)
-  settings = json.loads(open(os.path.join(ROOT, 'runs', 'gait_sphere_z', 'config.json')).read())
-  (ablation / 'config.json').write_text(json.dumps(dict(settings, task='gait_cube_z')))
-  out = tmp_path / 'figures'
-  result = _figures('fig9', '--runs', str(tmp_path / 'runs'), '--out', str(out))
+def _copy_run(source, target, **settings):
+  """A run's metrics and config (changed by `settings`) copied to `target`."""
+  target.mkdir(parents=True)
+  shutil.copy(os.path.join(ROOT, 'runs', source, 'metrics.csv'), target)
+  saved = json.loads(open(os.path.join(ROOT, 'runs', source, 'config.json')).read())
+  (target / 'config.json').write_text(json.dumps(dict(saved, **settings)))
+
+
+def test_fig9_draws_each_ablation_by_its_stages_and_checks_what_they_saw(tmp_path):
+  runs, out = tmp_path / 'runs', tmp_path / 'figures'
+  # #1 is the shipped sphere run, then the cube from it; #7 trained its sphere stage only.
+  _copy_run('gait_sphere_z', runs / 'gait_sphere_z')
+  _copy_run('gait_sphere_z', runs / 'gait_cube_z', task='gait_cube_z',
+            init_from=dict(run='runs/gait_sphere_z', task='gait_sphere_z', env_steps=5_000_000))
+  _copy_run('gait_sphere_z', runs / 'ablations' / '7' / 'sphere', observations=['q', 'c', 'n_hat'])
+  result = _figures('fig9', '--runs', str(runs), '--out', str(out))
   assert result.returncode == 0, result.stderr[-2000:]
   numbers = json.loads((out / 'fig9.json').read_text())
-  assert set(numbers) == {'1'}
-  assert numbers['1']['steps_to_click'] is not None
-  # The ablations not trained are named with the command that trains them.
-  assert '--observations q,c,n_hat --num_steps 7000000 --run_dir runs/ablations/7' in result.stdout
-  (ablation / 'config.json').write_text(json.dumps(dict(settings, task='gait_cube_z',
-                                                        observations=['q', 'q_d'])))
-  result = _figures('fig9', '--runs', str(tmp_path / 'runs'), '--out', str(out))
+  assert set(numbers) == {'1', '7'}
+  sphere, cube = numbers['1']['stages']['gait_sphere_z'], numbers['1']['stages']['gait_cube_z']
+  # The cube's steps count the sphere's before them.
+  assert cube['steps_to_click'] == sphere['steps_to_click'] + 5_000_000
+  assert list(numbers['7']['stages']) == ['gait_sphere_z']
+  # What is not trained is named with the command that trains it.
+  assert ('--observations q,c,n_hat --init_from runs/ablations/7/sphere --num_steps 3000000 '
+          '--run_dir runs/ablations/7/cube') in result.stdout
+  assert ('--task gait_sphere_z --observations q,t_n --num_steps 5000000 '
+          '--run_dir runs/ablations/9/sphere &&') in result.stdout
+  # A stage that saw other observations, or did not start from the stage before it, is refused.
+  _copy_run('gait_sphere_z', runs / 'ablations' / '7' / 'cube', task='gait_cube_z',
+            observations=['q', 'c', 'n_hat'])
+  result = _figures('fig9', '--runs', str(runs), '--out', str(out))
   assert result.returncode == 2
-  assert 'trained with observations q,q_d, but ablation #1 is' in result.stderr
+  assert 'did not start from the gait_sphere_z stage before it' in result.stderr
+  _copy_run('gait_sphere_z', runs / 'ablations' / '2' / 'sphere', observations=['q', 'q_d'])
+  result = _figures('fig9', '--runs', str(runs), '--out', str(out))
+  assert result.returncode == 2
+  assert 'trained with observations q,q_d, but ablation #2 is q,q_d,c,t_n' in result.stderr
   result = _figures('fig9', '--runs', str(tmp_path / 'empty'), '--out', str(out))
   assert result.returncode == 2 and 'no ablation runs' in result.stderr
 

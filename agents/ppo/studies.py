@@ -41,12 +41,38 @@ ABLATIONS = {
     12: ('c', 't_n', 'n_hat'),
 }
 
-# The ablations are of the cube about z, the paper's hardest object.
-ABLATION_TASK = 'gait_cube_z'
+# The ablations are of the cube about z, the paper's hardest object, trained
+# the way the shipped cube policy was (docs/results.md): PPO does not find the
+# cube's gait from scratch by the paper's 7 M steps, but finds the sphere's, and
+# the cube's from it. So each set is trained in stages, with the same
+# observations: the sphere, then the cube started from the sphere's last policy
+# (`run_ppo.py --init_from`). 8 M steps in all, the paper's cube click and more.
+ABLATION_STAGES = (('gait_sphere_z', 5_000_000), ('gait_cube_z', 3_000_000))
 
-# The ablations' budget: the paper's cube learned the gait by about 7 M steps
-# with every observation (Fig. 6); each set gets that many, the same for all.
-ABLATION_STEPS = 7_000_000
+# Two sets are runs of their own: #1 (all feedback) is the shipped pair, and
+# #5 (no q_d) the pair that Figs. 7 and 8 compare with it.
+_NAMED_ABLATIONS = {1: '', 5: '_no_qd'}
+
+
+def ablation_runs(number):
+  """Ablation `number`'s stages: (run directory under runs/, task, steps) each, in order."""
+  if number in _NAMED_ABLATIONS:
+    return [(f'{task}{_NAMED_ABLATIONS[number]}', task, steps) for task, steps in ABLATION_STAGES]
+  return [(f'ablations/{number}/{task.split("_")[1]}', task, steps)
+          for task, steps in ABLATION_STAGES]
+
+
+def ablation_commands(number):
+  """The commands that train ablation `number`'s stages, one after the other."""
+  commands, before = [], None
+  for run, task, steps in ablation_runs(number):
+    start = f' --init_from runs/{before}' if before else ''
+    commands.append(f'python agents/run_ppo.py --task {task} --observations '
+                    f'{",".join(ABLATIONS[number])}{start} --num_steps {steps} '
+                    f'--run_dir runs/{run}')
+    before = run
+  return commands
+
 
 # What a study keeps of each evaluation.
 KEPT = ('return_mean', 'rotation_rad_median', 'rotation_fingertips_rad_median', 'drop_rate',
