@@ -11,8 +11,9 @@ every task of those axes that has them, and writes `runs/figures/fig6.png` and
 `fig6.json`: per run, the steps at which the smoothed training rotation first
 passed the click (`run_logs.click_threshold` of its training episodes: a turn
 per 30 s, at least half a turn) beside the paper's, the final return and
-radians (the mean of the last 5 % of iterations), the loop's wall-clock, and
-the run's `evaluation.json` where it has one. It prints them as the results
+radians (the mean of the last 5 % of iterations), the loop's wall-clock, the
+run's `evaluation.json` where it has one, and how many seeds of its settings
+were tried and found the skill (`seeds_of`). It prints them as the results
 table of docs/results.md. A run started from another's policy (`run_ppo.py
 --init_from`) counts the other's steps too: its curve starts where they end.
 
@@ -69,6 +70,11 @@ PAPER_CLICK_M = dict(
 _EVALUATION_KEYS = ('episodes', 'rotation_rad_median', 'rotation_rad_mean',
                     'rotation_fingertips_rad_median', 'drop_rate', 'regrasps_median')
 _INITS = (('', 'SGS', '-'), ('_fixed', 'fixed', '--'))
+# What a seed must do to have found its axis's skill: the median radians per
+# 30 s of its evaluation.json (a turn about z, half a turn about x), with at
+# most this share of episodes dropped (issue 25's targets).
+FOUND_RAD = dict(z=2 * math.pi, x=math.pi)
+FOUND_DROPS = 0.2
 
 
 def curve(rows, key, offset=0):
@@ -144,7 +150,8 @@ def fig6(runs, out):
           numbers[name].update(
               wall_clock_s=float(rows[-1]['wall_time_s']),
               paper_click_steps_m=None if suffix else PAPER_CLICK_M[axis][shape],
-              init_from=source and source['task'], evaluation=_evaluation(path.parent))
+              init_from=source and source['task'], evaluation=_evaluation(path.parent),
+              seeds=seeds_of(runs, settings, axis))
           clicks.add(numbers[name]['click_rad'])
           start = f', from {source["task"]}\'s' if source else ''
           for panel, key in ((top, 'episode_return'), (bottom, 'rotation_rad')):
@@ -170,6 +177,30 @@ def fig6(runs, out):
   return numbers
 
 
+def seeds_of(runs, settings, axis):
+  """The seeds of the runs in `runs` trained with `settings` but for the seed.
+
+  Runs are looked for one and two levels down (`runs/<name>/`,
+  `runs/<study>/seed_<n>/`). Returns {'tried': seeds, 'found': the seeds whose
+  evaluation.json meets `FOUND_RAD` and `FOUND_DROPS`}.
+  """
+  key = lambda s: json.dumps({k: v for k, v in s.items() if k != 'seed'}, sort_keys=True)
+  tried, found = set(), set()
+  for path in [*pathlib.Path(runs).glob('*/config.json'), *pathlib.Path(runs).glob('*/*/config.json')]:
+    try:
+      other = json.loads(path.read_text())
+    except (OSError, ValueError):
+      continue  # Not a run; fig6 reads its own runs strictly.
+    if not isinstance(other, dict) or 'seed' not in other or key(other) != key(settings):
+      continue
+    tried.add(other['seed'])
+    evaluation = _evaluation(path.parent)
+    if (evaluation and evaluation['rotation_rad_median'] >= FOUND_RAD[axis]
+        and evaluation['drop_rate'] <= FOUND_DROPS):
+      found.add(other['seed'])
+  return dict(tried=sorted(tried), found=sorted(found))
+
+
 def _evaluation(run):
   """The results-table numbers of `run`'s evaluation.json, or None before it is evaluated."""
   path = run / 'evaluation.json'
@@ -187,7 +218,8 @@ def _millions(steps):
 def results_table(numbers):
   """fig6's numbers as the markdown table of docs/results.md, a line a run."""
   lines = ['| run | steps | click at (paper) | median / mean rad per 30 s | by fingertips | '
-           'drops | regrasps | loop wall-clock |', '|---|---|---|---|---|---|---|---|']
+           'drops | regrasps | seeds that found it | loop wall-clock |',
+           '|---|---|---|---|---|---|---|---|---|']
   for run, n in numbers.items():
     click = _millions(n['steps_to_click'])
     if n['paper_click_steps_m']:
@@ -200,8 +232,9 @@ def results_table(numbers):
         f'{e["regrasps_median"]:g}'])
     if n['init_from']:
       click += f', from {n["init_from"]}\'s'
+    seeds = f'{len(n["seeds"]["found"])} of {len(n["seeds"]["tried"])}'
     lines.append(f'| `{run}` | {n["env_steps"] / 1e6:.2f} M | {click} | ' + ' | '.join(evaluated)
-                 + f' | {n["wall_clock_s"] / 60:.1f} min |')
+                 + f' | {seeds} | {n["wall_clock_s"] / 60:.1f} min |')
   return '\n'.join(lines)
 
 

@@ -59,6 +59,16 @@ def test_fig6_plots_each_run_and_finds_its_click(tmp_path):
   assert f'{evaluation["rotation_rad_median"]:.2f} / ' in row and '(3–4 M)' in row
   [row] = [line for line in result.stdout.splitlines() if '`gait_sphere_z_fixed`' in line]
   assert 'not evaluated' in row and numbers['gait_sphere_z_fixed']['paper_click_steps_m'] is None
+  assert shipped['seeds'] == dict(tried=[0], found=[0])
+  # Another seed of the same settings that did not find the gait counts as tried.
+  other = runs / 'gait_sphere_z_seeds' / 'seed_1'
+  other.mkdir(parents=True)
+  (other / 'config.json').write_text(json.dumps(dict(settings, seed=1)))
+  (other / 'evaluation.json').write_text(json.dumps(dict(evaluation, rotation_rad_median=2.0)))
+  result = _figures('fig6', '--runs', str(runs), '--out', str(tmp_path / 'figures'))
+  seeds = json.loads((tmp_path / 'figures' / 'fig6.json').read_text())['gait_sphere_z']['seeds']
+  assert seeds == dict(tried=[0, 1], found=[0])
+  assert '| 1 of 2 |' in result.stdout
   # A run started from another's policy counts that one's steps too.
   (runs / 'gait_icosahedron_z').mkdir()
   shutil.copy(runs / 'gait_sphere_z' / 'metrics.csv', runs / 'gait_icosahedron_z')
