@@ -42,9 +42,9 @@ ABLATIONS = {
 }
 
 # The ablations are of the cube about z, the paper's hardest object, trained
-# the way the shipped cube policy was (docs/results.md): PPO does not find the
-# cube's gait from scratch by the paper's 7 M steps, but finds the sphere's, and
-# the cube's from it. So each set is trained in stages, with the same
+# the way the shipped cube policy was (docs/results.md): from scratch PPO
+# twists and holds the cube and the icosahedron (docs/lab.md), but finds the
+# sphere's gait, and the cube's from it. So each set is trained in stages, with the same
 # observations: the sphere, then the cube started from the sphere's last policy
 # (`run_ppo.py --init_from`). 8 M steps in all, the paper's cube click and more.
 ABLATION_STAGES = (('gait_sphere_z', 5_000_000), ('gait_cube_z', 3_000_000))
