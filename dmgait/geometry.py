@@ -1,7 +1,12 @@
 """Directions and rotations in the hand frame, shared by the samplers, the metrics and the gait."""
 
+import math
+
 import mujoco
 import numpy as np
+
+# MuJoCo's mjMINVAL: below it a vector has no direction.
+_MIN_NORM = 1e-15
 
 
 def directions(azimuth, height=0.0):
@@ -25,14 +30,31 @@ def mul_quat(a, b):
   return out
 
 
+def _floats(vector):
+  return vector.tolist() if isinstance(vector, np.ndarray) else vector
+
+
 def turn_about(axis, before, after):
   """The angle (rad) about `axis` of the small rotation from `before` to `after`.
 
   Orientations are quaternions in the frame of the unit `axis`; summed over
-  control steps this is the integral of w.k that the reward collects.
+  control steps this is the integral of w.k that the reward collects. It is
+  MuJoCo's `mju_quat2Vel` of after * before^-1 over unit time, on Python
+  floats: the metrics take it at every control step, where four MuJoCo calls
+  on numpy arrays cost several times the arithmetic.
   """
-  change, spin = np.zeros(4), np.zeros(3)
-  mujoco.mju_negQuat(change, before)
-  mujoco.mju_mulQuat(change, after, change.copy())
-  mujoco.mju_quat2Vel(spin, change, 1.0)
-  return float(spin @ axis)
+  kx, ky, kz = _floats(axis)
+  bw, bx, by, bz = _floats(before)
+  aw, ax, ay, az = _floats(after)
+  # after * conjugate(before).
+  w = aw * bw + ax * bx + ay * by + az * bz
+  x = -aw * bx + ax * bw - ay * bz + az * by
+  y = -aw * by + ax * bz + ay * bw - az * bx
+  z = -aw * bz - ax * by + ay * bx + az * bw
+  sin_half = math.sqrt(x * x + y * y + z * z)
+  if sin_half < _MIN_NORM:  # No rotation axis: mju_quat2Vel turns about x by ~0.
+    return 0.0
+  angle = 2.0 * math.atan2(sin_half, w)
+  if angle > math.pi:
+    angle -= 2.0 * math.pi
+  return angle * (x * kx + y * ky + z * kz) / sin_half

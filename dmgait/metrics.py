@@ -55,8 +55,8 @@ class PhysicalMetrics(wrappers.EnvironmentWrapper):
     self.dropped = False
     self.time_to_drop = None  # Seconds, when dropped.
     self.diverged = False  # The physics diverged, which ended the episode.
-    self.contacts = np.zeros(self._num_tips + 1, int)  # Steps with n_c = 0..5.
-    self.regrasps = np.zeros(self._num_tips, int)  # Per fingertip.
+    self.contacts = [0] * (self._num_tips + 1)  # Steps with n_c = 0..5.
+    self.regrasps = [0] * self._num_tips  # Per fingertip.
     self.steps = 0
 
   def _begin_episode(self):
@@ -64,13 +64,16 @@ class PhysicalMetrics(wrappers.EnvironmentWrapper):
     self._start()
     task, physics = self._environment.task, self._environment.physics
     palm = physics.bind(task.hand.palm_frame).xmat.reshape(3, 3)
-    self._world_axis = palm @ task.axis  # The hand is fixed to the world.
+    self._world_axis = (palm @ task.axis).tolist()  # The hand is fixed to the world.
+    self._axis = task.axis.tolist()
     start = task.object.qpos_address  # The free joint: position, then quaternion.
     self._position = slice(start, start + 3)
     self._quaternion = slice(start + 3, start + 7)
-    self._orientation = physics.data.qpos[self._quaternion].copy()
+    # Python floats and lists: the metrics run at every control step.
+    self._qpos = physics.data.qpos
+    self._orientation = self._qpos[self._quaternion].tolist()
     self._tips = physics.bind(task.hand.fingertips)
-    self._touching = task.grasp_state.fingertips_touching.copy()
+    self._touching = task.grasp_state.fingertips_touching.tolist()
     self._left_at = [None] * self._num_tips  # (step, object-frame point) of a leave.
 
   def _tips_in_object_frame(self):
@@ -81,10 +84,11 @@ class PhysicalMetrics(wrappers.EnvironmentWrapper):
     return offsets @ rotation.reshape(3, 3)  # Rows: R.T @ offset.
 
   def _count_regrasps(self, touching):
-    changed = np.flatnonzero(touching != self._touching)
-    if not len(changed):
+    if touching == self._touching:
       return
-    self._touching = touching.copy()
+    changed = [tip for tip, (now, before) in enumerate(zip(touching, self._touching))
+               if now != before]
+    self._touching = touching
     points = self._tips_in_object_frame()
     for tip in changed:
       if not touching[tip]:
@@ -98,7 +102,7 @@ class PhysicalMetrics(wrappers.EnvironmentWrapper):
   def _turn(self):
     """Radians the object turned about k in the control step just taken."""
     previous = self._orientation
-    self._orientation = self._environment.physics.data.qpos[self._quaternion].copy()
+    self._orientation = self._qpos[self._quaternion].tolist()
     return geometry.turn_about(self._world_axis, previous, self._orientation)
 
   def reset(self):
@@ -115,9 +119,7 @@ class PhysicalMetrics(wrappers.EnvironmentWrapper):
       # MuJoCo reset the state: the step says nothing about the turn or the grasp.
       self.diverged = True
       return timestep
-    task = self._environment.task
-    state = task.grasp_state
-    spin = float(state.angular_velocity @ task.axis)
+    state = self._environment.task.grasp_state
     turn = self._turn()
     self.rotation += turn
     if state.held_by_fingertips:
@@ -126,9 +128,11 @@ class PhysicalMetrics(wrappers.EnvironmentWrapper):
     if self.steps % self._mark_steps == 0:
       self.rotation_marks.append(self.rotation)
     self.contacts[state.num_contacts] += 1
-    self._count_regrasps(state.fingertips_touching)
+    self._count_regrasps(state.fingertips_touching.tolist())
     if state.num_contacts >= 3:
-      self.held_spin.append(spin)
+      wx, wy, wz = state.angular_velocity.tolist()
+      kx, ky, kz = self._axis
+      self.held_spin.append(wx * kx + wy * ky + wz * kz)
     if state.dropped and not self.dropped:
       self.dropped = True
       self.time_to_drop = self._environment.physics.time()
@@ -145,6 +149,6 @@ class PhysicalMetrics(wrappers.EnvironmentWrapper):
         time_to_drop_s=self.time_to_drop,
         diverged=self.diverged,
         steps=self.steps,
-        contacts=self.contacts.copy(),
-        regrasps=int(self.regrasps.sum()),
-        regrasps_per_fingertip=self.regrasps.tolist())
+        contacts=np.array(self.contacts),
+        regrasps=sum(self.regrasps),
+        regrasps_per_fingertip=list(self.regrasps))
