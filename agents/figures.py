@@ -15,7 +15,8 @@ radians (the mean of the last 5 % of iterations), the loop's wall-clock, the
 run's `evaluation.json` where it has one, and how many seeds of its settings
 were tried and found the skill (`seeds_of`). It prints them as the results
 table of docs/results.md. A run started from another's policy (`run_ppo.py
---init_from`) counts the other's steps too: its curve starts where they end.
+--init_from`) counts the other's steps too, and theirs in turn: its curve
+starts where they end.
 
 fig7: robustness, as the paper's Fig. 7: the z-axis policies of the cube and
 the sphere (`runs/gait_{cube,sphere}_z`, and `..._no_qd` trained without q_d)
@@ -143,9 +144,8 @@ def fig6(runs, out):
         try:
           rows = run_logs.read(path)
           settings = json.loads((path.parent / 'config.json').read_text())
-          # A run started from another's policy counts that run's steps too.
           source = settings.get('init_from')
-          offset = source['env_steps'] if source else 0
+          offset = steps_before(settings, runs)
           numbers[name] = summary(rows, episode_seconds(settings), offset)
           numbers[name].update(
               wall_clock_s=float(rows[-1]['wall_time_s']),
@@ -175,6 +175,25 @@ def fig6(runs, out):
     cli.fail(f'no axis-policy runs in {runs}: expected runs/gait_<object>_<z|x>[_fixed]/metrics.csv')
   _save(figure, numbers, out, 'fig6')
   return numbers
+
+
+def steps_before(settings, runs):
+  """Steps trained before a run's own: those of the run it started from, and of its start.
+
+  A run of `run_ppo.py --init_from` records its source's path (from the
+  directory that holds `runs`) and steps; a chain of them (sphere, then
+  dodecahedron, then cube) counts every run before.
+  """
+  source = settings.get('init_from')
+  if not source:
+    return 0
+  config = pathlib.Path(runs).parent / source['run'] / 'config.json'
+  try:
+    before = json.loads(config.read_text())
+  except (OSError, ValueError) as e:
+    cli.fail(f'{config.parent}, which a run started from, is not a run of run_ppo.py ({e}): '
+             'its steps count too')
+  return source['env_steps'] + steps_before(before, runs)
 
 
 def seeds_of(runs, settings, axis):
@@ -341,7 +360,7 @@ def fig8(runs, out, episodes, seed, processes):
 
 def _ablation(runs, number):
   """Ablation `number`'s trained stages: (task, rows, settings, offset) each, checked."""
-  stages, offset = [], 0
+  stages = []
   for name, task, _ in studies.ablation_runs(number):
     run = pathlib.Path(runs) / name
     if not (run / 'metrics.csv').is_file():
@@ -361,9 +380,7 @@ def _ablation(runs, number):
     if stages and (source or {}).get('task') != stages[-1][0]:
       cli.fail(f'{run} did not start from the {stages[-1][0]} stage before it '
                f'(--init_from runs/{studies.ablation_runs(number)[len(stages) - 1][0]})')
-    if source:
-      offset = source['env_steps']
-    stages.append((task, rows, settings, offset))
+    stages.append((task, rows, settings, steps_before(settings, runs)))
   return stages
 
 

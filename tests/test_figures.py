@@ -82,6 +82,22 @@ def test_fig6_plots_each_run_and_finds_its_click(tmp_path):
   assert started['env_steps'] == shipped['env_steps'] + 10**6
   assert started['init_from'] == 'gait_sphere_z' and shipped['init_from'] is None
   assert "(6 M), from gait_sphere_z's" in result.stdout
+  # ... and the steps of the run that one started from, in turn.
+  (runs / 'gait_cube_z').mkdir()
+  shutil.copy(runs / 'gait_sphere_z' / 'metrics.csv', runs / 'gait_cube_z')
+  (runs / 'gait_cube_z' / 'config.json').write_text(json.dumps(dict(
+      settings, task='gait_cube_z',
+      init_from=dict(run='runs/gait_icosahedron_z', task='gait_icosahedron_z',
+                     env_steps=2 * 10**6))))
+  result = _figures('fig6', '--runs', str(runs), '--out', str(tmp_path / 'figures'))
+  assert result.returncode == 0, result.stderr[-2000:]
+  chained = json.loads((tmp_path / 'figures' / 'fig6.json').read_text())['gait_cube_z']
+  assert chained['steps_to_click'] == shipped['steps_to_click'] + 3 * 10**6
+  shutil.rmtree(runs / 'gait_icosahedron_z')
+  result = _figures('fig6', '--runs', str(runs), '--out', str(tmp_path / 'figures'))
+  assert result.returncode == 2
+  assert 'gait_icosahedron_z, which a run started from, is not a run' in result.stderr
+  shutil.rmtree(runs / 'gait_cube_z')
   (runs / 'gait_sphere_z' / 'config.json').unlink()
   result = _figures('fig6', '--runs', str(runs), '--out', str(tmp_path / 'figures'))
   assert result.returncode == 2
