@@ -87,7 +87,7 @@ def episode(env, sequencer, video=None):
               predicted_seconds=sequencer.predicted_seconds,
               planned_turns=[list(t) for t in sequencer.planned_turns],
               turns_made=sequencer.turns_made,
-              switch_wait_steps=sequencer.waits, stalls=sequencer.stalls)
+              switch_wait_steps=sequencer.waits)
 
 
 def report(episodes):

@@ -33,13 +33,6 @@ SENSING = ('object', 'hand')
 _FIRM_CONTACTS = 4
 # ...or this many control steps (1 s) have passed.
 _MAX_WAIT_STEPS = 20
-# A turn that gains less than this (rad) in this many control steps (3 s) has
-# stalled: the acting policy holds a grasp it cannot turn from...
-_STALL_RAD = 0.2
-_STALL_STEPS = 40
-# ...so the other axis's policy turns this far (rad), to regrasp, and the plan is
-# made again from there.
-_NUDGE_RAD = 1.0
 # How far (rad) a plan may stop short of the target: within the task's tolerance.
 _PLAN_TOLERANCE = reorientation.TOLERANCE / 2
 # The axes the policies turn about, in the hand frame.
@@ -102,9 +95,7 @@ class Sequencer(core.Actor):
     self.axis = None
     self.waits = 0
     self.turns_made = 0
-    self.stalls = 0
     self._waited = 0
-    self._progress = None  # (steps acting on the current turn, its angle left at the last check).
 
   def select_action(self, observation):
     if not self.turns:  # Nothing left to turn (sensing 'hand'): hold the set-points.
@@ -131,11 +122,6 @@ class Sequencer(core.Actor):
       step = reorientation.rotation_vector(orientation @ self._orientation.T)
       if self._turned(float(step @ AXES[self.axis])):
         self._plan(orientation, self._target, replan=True)
-      elif self._stalled() and len(self._policies) > 1:
-        other = next(axis for axis in self._policies if axis != self.axis)
-        self.turns.insert(0, [other, _NUDGE_RAD])
-        self._progress = None
-        self.stalls += 1
     elif not self.turns:  # Within the plan's tolerance, but not yet the task's success.
       self._plan(orientation, self._target, replan=True)
     self._orientation = orientation
@@ -147,18 +133,7 @@ class Sequencer(core.Actor):
       return False
     self.turns.pop(0)
     self.turns_made += 1
-    self._progress = None
     return True
-
-  def _stalled(self):
-    """Whether the turn in progress gained less than _STALL_RAD in the last _STALL_STEPS."""
-    steps, left = self._progress or (0, self.turns[0][1])
-    steps += 1
-    if steps < _STALL_STEPS:
-      self._progress = steps, left
-      return False
-    self._progress = 0, self.turns[0][1]
-    return left - self.turns[0][1] < _STALL_RAD
 
   def update(self, wait=False):
     del wait  # The axis policies are fixed.
