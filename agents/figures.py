@@ -150,10 +150,11 @@ def fig6(runs, out):
           numbers[name].update(
               wall_clock_s=float(rows[-1]['wall_time_s']),
               paper_click_steps_m=None if suffix else PAPER_CLICK_M[axis][shape],
-              init_from=source and source['task'], evaluation=_evaluation(path.parent),
+              init_from=source and pathlib.PurePath(source['run']).name,
+              evaluation=_evaluation(path.parent),
               seeds=seeds_of(runs, settings, axis))
           clicks.add(numbers[name]['click_rad'])
-          start = f', from {source["task"]}\'s' if source else ''
+          start = f', from {pathlib.PurePath(source["run"]).name}\'s' if source else ''
           for panel, key in ((top, 'episode_return'), (bottom, 'rotation_rad')):
             panel.plot(*curve(rows, key, offset), style, color=colours[shape],
                        label=f'{shape} ({label}{start})')
