@@ -145,16 +145,17 @@ def fig6(runs, out):
           rows = run_logs.read(path)
           settings = json.loads((path.parent / 'config.json').read_text())
           source = settings.get('init_from')
+          started_from = source and pathlib.PurePath(source['run']).name
           offset = steps_before(settings, runs)
           numbers[name] = summary(rows, episode_seconds(settings), offset)
           numbers[name].update(
               wall_clock_s=float(rows[-1]['wall_time_s']),
               paper_click_steps_m=None if suffix else PAPER_CLICK_M[axis][shape],
-              init_from=source and pathlib.PurePath(source['run']).name,
+              init_from=started_from,
               evaluation=_evaluation(path.parent),
               seeds=seeds_of(runs, settings, axis))
           clicks.add(numbers[name]['click_rad'])
-          start = f', from {pathlib.PurePath(source["run"]).name}\'s' if source else ''
+          start = f', from {started_from}\'s' if source else ''
           for panel, key in ((top, 'episode_return'), (bottom, 'rotation_rad')):
             panel.plot(*curve(rows, key, offset), style, color=colours[shape],
                        label=f'{shape} ({label}{start})')
