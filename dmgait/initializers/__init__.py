@@ -9,4 +9,5 @@ One module each, as in `dm_control.composer.initializers`.
 
 from dmgait.initializers.fixed_grasp import FixedGrasp
 from dmgait.initializers.settled_grasps import SettledGrasps
+from dmgait.initializers.stable_grasp_sampler import ORIENTATIONS
 from dmgait.initializers.stable_grasp_sampler import StableGraspSampler

@@ -19,7 +19,7 @@ AXES = collections.OrderedDict(
     x=(1.0, 0.0, 0.0), y=(0.0, 1.0, 0.0), z=(0.0, 0.0, 1.0))
 INITIALIZERS = ('sgs', 'fixed')
 NOISE_KEYS = ('q', 'q_d', 'c', 't_n')
-_SGS_ONLY = ('bank_size', 'cache_dir', 'sector')  # Options of the sampler alone.
+_SGS_ONLY = ('bank_size', 'cache_dir', 'sector', 'orientations')  # Options of the sampler alone.
 
 
 @dataclasses.dataclass(frozen=True)
@@ -48,6 +48,9 @@ class TaskOptions:
     bank_size: with sgs, how many grasps the bank holds.
     cache_dir: with sgs, where banks are kept.
     sector: with sgs, the width (rad) of each finger's sector of the annulus.
+    orientations: with sgs, the object's orientations, one of
+      `initializers.ORIENTATIONS`: turns about the task's axis ('axis', the
+      paper's; None), or any ('uniform').
     targets: the reorient tasks' target orientations, one of
       `reorientation.TARGETS`; None for 'uniform'.
   """
@@ -65,6 +68,7 @@ class TaskOptions:
   bank_size: int = None
   cache_dir: str = None
   sector: float = None
+  orientations: str = None
   targets: str = None
 
   @classmethod
@@ -107,11 +111,15 @@ class TaskOptions:
     sgs_only = [name for name in _SGS_ONLY if getattr(self, name) is not None]
     if self.init == 'fixed' and sgs_only:
       raise ValueError(f'{", ".join(sgs_only)}: not options for init=\'fixed\', which '
-                       'takes settle_time only (bank_size, cache_dir and sector are SGS\'s).')
+                       'takes settle_time only (bank_size, cache_dir, sector and orientations are '
+                       'SGS\'s).')
     if self.bank_size is not None and self.bank_size < 1:
       raise ValueError(f'bank_size must be at least 1, got {self.bank_size}.')
     if self.sector is not None and not self.sector > 0:
       raise ValueError(f'sector must be > 0 (rad), got {self.sector}.')
+    if self.orientations is not None and self.orientations not in initializers.ORIENTATIONS:
+      raise ValueError(f'Unknown orientations {self.orientations!r}; allowed: '
+                       f'{", ".join(initializers.ORIENTATIONS)}.')
     if self.targets is not None and self.targets not in reorientation.TARGETS:
       raise ValueError(f'Unknown targets {self.targets!r}; allowed: '
                        f'{", ".join(reorientation.TARGETS)}.')
