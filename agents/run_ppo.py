@@ -39,7 +39,8 @@ _TASK = flags.DEFINE_string('task', 'gait_sphere_z', 'Task of the hand domain.')
 _NUM_STEPS = flags.DEFINE_integer('num_steps', 5_000_000, 'Environment steps to train for.')
 _NUM_WORKERS = flags.DEFINE_integer('num_workers', os.cpu_count(), 'Ray workers collecting experience.')
 _SEED = flags.DEFINE_integer('seed', 0, 'Seed of the networks, the workers and their episodes.')
-_INIT = flags.DEFINE_enum('init', 'sgs', ['sgs', 'fixed'], 'Initial states: Stable Grasp Sampling or the fixed grasp.')
+_INIT = flags.DEFINE_enum('init', 'sgs', ['sgs', 'fixed', 'recorded'], 'Initial states: Stable Grasp Sampling, the fixed grasp, or the states of --recorded_grasps.')
+_RECORDED_GRASPS = flags.DEFINE_string('recorded_grasps', None, 'With --init recorded: a bank of recorded states (agents/record_handovers.py), such as the grasps another axis\'s policy hands over.')
 _OBSERVATIONS = flags.DEFINE_list('observations', ['q', 'q_d', 'c', 't_n', 'n_hat'],
                                   'Observation components the policy sees (the paper\'s ablations).')
 _SGS_SECTOR = flags.DEFINE_float('sgs_sector', 120.0, 'Width (degrees) of each finger\'s sector of the SGS annulus (the task\'s default is 40; 72 splits the whole annulus among the five fingers): sectors wider than that overlap and stagger the fingers\' rolls, so that one finger reaches its limit while the others still have range, the state in which a gait lifts it.')
@@ -87,6 +88,8 @@ def main(argv):
                     observations=list(_OBSERVATIONS.value),
                     physics=dataclasses.asdict(physics), num_steps=_NUM_STEPS.value,
                     num_workers=_NUM_WORKERS.value)
+    if _RECORDED_GRASPS.value:
+      settings['recorded_grasps'] = _RECORDED_GRASPS.value
     if _INIT_FROM.value:
       try:
         source = loading.load_run(_INIT_FROM.value)

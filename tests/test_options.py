@@ -43,6 +43,13 @@ from dmgait import task as task_module
     (lambda: suite.load('hand', 'gait_cube_x', task_kwargs={'init': 'fixed',
                                                               'orientations': 'uniform'}),
      "orientations: not options for init='fixed'"),
+    (lambda: suite.load('hand', 'gait_cube_x', task_kwargs={'init': 'recorded'}),
+     "init='recorded' and recorded_grasps .* go together"),
+    (lambda: suite.load('hand', 'gait_cube_x', task_kwargs={'recorded_grasps': 'bank.npz'}),
+     "init='recorded' and recorded_grasps .* go together"),
+    (lambda: suite.load('hand', 'gait_cube_x', task_kwargs={
+        'init': 'recorded', 'recorded_grasps': 'bank.npz', 'sector': 1.0}),
+     "sector: not options for init='recorded'"),
     (lambda: suite.load('hand', 'gait_sphere_z', task_kwargs={'physics': {'timestep': 0.003}}),
      'physics timestep must divide the control step'),
 ])

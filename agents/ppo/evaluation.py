@@ -92,5 +92,5 @@ def evaluate_run(run_dir, episodes, seed, task=None, checkpoint=None, init=None,
                 perturbation_force=task_kwargs.get('perturbation_force', 0.0),
                 init=task_kwargs['init'], sgs_orientations=(
                     task_kwargs.get('orientations', 'axis') if task_kwargs['init'] == 'sgs'
-                    else None))
+                    else None), recorded_grasps=task_kwargs.get('recorded_grasps'))
   return result, frames

@@ -17,7 +17,7 @@ SUITE = containers.TaggedTasks()
 
 AXES = collections.OrderedDict(
     x=(1.0, 0.0, 0.0), y=(0.0, 1.0, 0.0), z=(0.0, 0.0, 1.0))
-INITIALIZERS = ('sgs', 'fixed')
+INITIALIZERS = ('sgs', 'fixed', 'recorded')
 NOISE_KEYS = ('q', 'q_d', 'c', 't_n')
 _SGS_ONLY = ('bank_size', 'cache_dir', 'sector', 'orientations')  # Options of the sampler alone.
 
@@ -27,7 +27,8 @@ class TaskOptions:
   """Every option of a hand task (`suite.load`'s `task_kwargs`), checked here.
 
   Attributes:
-    init: 'sgs' (Stable Grasp Sampling) or 'fixed' (all five fingertips).
+    init: 'sgs' (Stable Grasp Sampling), 'fixed' (all five fingertips), or
+      'recorded' (the states of `recorded_grasps`).
     observations: the components of eq. 1 the policy sees, a non-empty subset
       of q, q_d, c, t_n, n_hat.
     noise: observation noise, a dict with any of q (rad), q_d (rad), c (m) and
@@ -51,6 +52,8 @@ class TaskOptions:
     orientations: with sgs, the object's orientations, one of
       `initializers.ORIENTATIONS`: turns about the task's axis ('axis', the
       paper's; None), or any ('uniform').
+    recorded_grasps: with recorded, the bank file of recorded states
+      (`agents/record_handovers.py`).
     targets: the reorient tasks' target orientations, one of
       `reorientation.TARGETS`; None for 'uniform'.
   """
@@ -69,6 +72,7 @@ class TaskOptions:
   cache_dir: str = None
   sector: float = None
   orientations: str = None
+  recorded_grasps: str = None
   targets: str = None
 
   @classmethod
@@ -113,6 +117,13 @@ class TaskOptions:
       raise ValueError(f'{", ".join(sgs_only)}: not options for init=\'fixed\', which '
                        'takes settle_time only (bank_size, cache_dir, sector and orientations are '
                        'SGS\'s).')
+    if (self.init == 'recorded') != (self.recorded_grasps is not None):
+      raise ValueError('init=\'recorded\' and recorded_grasps (the bank file of recorded '
+                       f'states) go together; got init={self.init!r}, '
+                       f'recorded_grasps={self.recorded_grasps!r}.')
+    if self.init == 'recorded' and (sgs_only or self.settle_time is not None):
+      raise ValueError(f'{", ".join(sgs_only + ["settle_time"] * (self.settle_time is not None))}'
+                       ': not options for init=\'recorded\', whose states are recorded.')
     if self.bank_size is not None and self.bank_size < 1:
       raise ValueError(f'bank_size must be at least 1, got {self.bank_size}.')
     if self.sector is not None and not self.sector > 0:
@@ -142,6 +153,8 @@ def _entities(shape, axis, options):
            if getattr(options, name) is not None}
   if options.init == 'sgs':
     initializer = initializers.StableGraspSampler(hand, obj, axis, **given)
+  elif options.init == 'recorded':
+    initializer = initializers.RecordedGrasps(hand, obj, axis, options.recorded_grasps)
   else:
     initializer = initializers.FixedGrasp(hand, obj, axis, **given)
   return hand, obj, initializer
