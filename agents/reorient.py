@@ -7,7 +7,7 @@ Runs `agents/sequencer.py` on `reorient_<object>` with the trained policies
 (median radians per 30 s in each run's `evaluation.json`). For each sensing
 (the object's pose, or the hand's own) it prints the success rate within the
 task's 60 s, the time to success against the plan's time at those rates, the
-drops, and the final orientation error.
+drops (and which policy was acting), and the final orientation error.
 """
 
 import json
@@ -72,8 +72,14 @@ def episode(env, sequencer, video=None):
   """One episode of `sequencer`; its summary, and its frames into `video` if a list."""
   timestep = env.reset()
   sequencer.observe_first(timestep)
+  acting, taken_over = {}, 0.0  # Seconds each axis's policy acted; when the last took over.
   while not timestep.last():
+    before = sequencer.axis
     action = sequencer.select_action(timestep.observation)
+    if sequencer.axis != before:
+      taken_over = float(env.physics.time())
+    if sequencer.axis:
+      acting[sequencer.axis] = acting.get(sequencer.axis, 0.0) + task_module.CONTROL_TIMESTEP
     timestep = env.step(action)
     sequencer.observe(action, timestep)
     if video is not None:
@@ -87,7 +93,9 @@ def episode(env, sequencer, video=None):
               predicted_seconds=sequencer.predicted_seconds,
               planned_turns=[list(t) for t in sequencer.planned_turns],
               turns_made=sequencer.turns_made,
-              switch_wait_steps=sequencer.waits)
+              switch_wait_steps=sequencer.waits, acting_seconds=acting,
+              last_axis=sequencer.axis,
+              seconds_since_take_over=float(env.physics.time()) - taken_over)
 
 
 def report(episodes):
@@ -101,6 +109,12 @@ def report(episodes):
                                               for e in successes])) if successes else None),
       predicted_seconds_median=float(np.median([e['predicted_seconds'] for e in episodes])),
       drop_rate=sum(e['dropped'] for e in episodes) / len(episodes),
+      # Which policy held the object when it fell, and for how long it had.
+      drops_by_axis={axis: sum(e['dropped'] and e['last_axis'] == axis for e in episodes)
+                     for axis in sequencer_module.AXES},
+      seconds_since_take_over_at_drop_median=(float(np.median(
+          [e['seconds_since_take_over'] for e in episodes if e['dropped']]))
+          if any(e['dropped'] for e in episodes) else None),
       final_error_rad_median=float(np.median([e['final_error_rad'] for e in episodes])))
 
 
@@ -150,7 +164,9 @@ def main(argv):
         ', '.join(f'{axis} {rate:.2f} rad/s' for axis, rate in rates.items()))
   for sensing, r in results.items():
     seconds, ratio = r['seconds_to_success_median'], r['over_predicted_median']
-    print(f'  sensing {sensing:6s}: success {r["success_rate"]:5.0%}, drops {r["drop_rate"]:4.0%}, '
+    by_axis = ', '.join(f'{axis} {n}' for axis, n in r['drops_by_axis'].items())
+    print(f'  sensing {sensing:6s}: success {r["success_rate"]:5.0%}, drops {r["drop_rate"]:4.0%} '
+          f'({by_axis}), '
           f'time to success {"-" if seconds is None else format(seconds, ".1f") + " s"} '
           f'(median; planned {r["predicted_seconds_median"]:.1f} s, ratio '
           f'{"-" if ratio is None else format(ratio, ".2f")}), '

@@ -158,6 +158,13 @@ def test_reorient_reports_each_sensing_on_turns_about_z():
       assert episode['success'] == (episode['final_error_rad'] <= reorientation.TOLERANCE
                                     and not episode['dropped'])
       assert [axis for axis, _ in episode['planned_turns']] == ['z']
+      # Only the z policy acted, and no longer than the episode.
+      assert set(episode['acting_seconds']) <= {'z'} and episode['last_axis'] in (None, 'z')
+      assert sum(episode['acting_seconds'].values()) <= episode['seconds'] + 1e-6
+      assert 0.0 <= episode['seconds_since_take_over'] <= episode['seconds']
+    assert set(sensing['drops_by_axis']) == set(sequencer_module.AXES)
+    assert sum(sensing['drops_by_axis'].values()) == sum(
+        e['dropped'] for e in sensing['episodes_detail'])
 
 
 def test_reorient_without_the_x_policy_says_what_to_train(tmp_path):
