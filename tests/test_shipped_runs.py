@@ -1,8 +1,8 @@
 """The shipped policies still do what they were shipped for on today's task: a change
 to the model, the observations or the loader that broke one would fail here.
 
-Every run directory `runs/gait_<object>_<axis>[_fixed|_no_qd]` with an
-`evaluation.json` is a shipped run (`_no_qd`: trained without q_d, for Figs. 7-8). Each is evaluated as shipped, from its own initial states (SGS, or the
+Every run directory `runs/gait_<object>_<axis>[_fixed]` with an `evaluation.json` is
+a shipped run. Each is evaluated as shipped, from its own initial states (SGS, or the
 fixed grasp for a baseline), for one episode of a fixed seed. A policy gaits; a
 baseline, trained from one grasp, turns it as far as a twist goes for as long as
 its training episodes lasted (what it does after them it never learned)."""
@@ -18,7 +18,7 @@ from tests import test_run_ppo
 
 RUNS = os.path.join(test_run_ppo.ROOT, 'runs')
 SHIPPED = sorted(name for name in os.listdir(RUNS)
-                 if re.fullmatch(r'gait_[a-z]+_[xyz](_fixed|_no_qd)?', name)
+                 if re.fullmatch(r'gait_[a-z]+_[xyz](_fixed)?', name)
                  and os.path.isfile(os.path.join(RUNS, name, 'evaluation.json')))
 # By fingertips alone, more than an in-grasp motion can turn: a full turn about
 # z (gaiting), half a turn about x or y (pivoting); and the regrasps that make it.
@@ -38,7 +38,7 @@ def _evaluated(run_name, init):
 
 @pytest.mark.parametrize('run_name', [n for n in SHIPPED if not n.endswith('_fixed')])
 def test_shipped_policy_turns_its_object_by_regrasping(run_name):
-  axis = re.fullmatch(r'gait_[a-z]+_([xyz])(_no_qd)?', run_name).group(1)
+  axis = re.fullmatch(r'gait_[a-z]+_([xyz])', run_name).group(1)
   metrics = _evaluated(run_name, 'sgs')
   radians, regrasps = THRESHOLDS[axis]
   assert metrics['drop_rate'] == 0.0
