@@ -27,7 +27,6 @@ import numpy as np
 from agents.ppo import checkpoints
 from agents.ppo import evaluation
 from dmgait import frames
-from dmgait import initializers
 from dmgait import task as task_module
 
 _RUN = flags.DEFINE_string('run', None, 'Run directory written by run_ppo.py.')
@@ -35,10 +34,8 @@ _CHECKPOINT = flags.DEFINE_string('checkpoint', None, 'A checkpoint file; defaul
 _TASK = flags.DEFINE_string('task', None, 'Evaluate on another task (object or axis); default the run\'s.')
 _EPISODES = flags.DEFINE_integer('episodes', 20, 'Episodes to run.')
 _SEED = flags.DEFINE_integer('seed', 1000, 'Seed of the evaluation episodes.')
-_INIT = flags.DEFINE_enum('init', None, ['sgs', 'fixed', 'recorded'], 'Initial states; default the run\'s.')
-_RECORDED_GRASPS = flags.DEFINE_string('recorded_grasps', None, 'With --init recorded: the bank of recorded states; default the run\'s.')
+_INIT = flags.DEFINE_enum('init', None, ['sgs', 'fixed'], 'Initial states; default the run\'s.')
 _SGS_SECTOR = flags.DEFINE_float('sgs_sector', None, 'Width (degrees) of each finger\'s SGS sector; default the run\'s.')
-_SGS_ORIENTATIONS = flags.DEFINE_enum('sgs_orientations', None, list(initializers.ORIENTATIONS), 'The object\'s orientations in SGS grasps (about the task\'s axis, or uniform); default the run\'s.')
 _NOISE = flags.DEFINE_list('noise', [], 'Observation noise, e.g. q=0.05,c=0.005,t_n=0.25.')
 _PERTURBATION_FORCE = flags.DEFINE_float('perturbation_force', 0.0, 'Random force on the object (N).')
 _PERTURBATION_RATE = flags.DEFINE_float('perturbation_rate', 10.0, 'How often the force is redrawn (Hz).')
@@ -69,11 +66,7 @@ def main(argv):
   try:
     result, frames = evaluation.evaluate_run(
         _RUN.value, _EPISODES.value, _SEED.value, task=_TASK.value,
-        checkpoint=_CHECKPOINT.value, init=_INIT.value, settings_overrides={
-            key: flag.value for key, flag in (('sgs_sector_deg', _SGS_SECTOR),
-                                              ('sgs_orientations', _SGS_ORIENTATIONS),
-                                              ('recorded_grasps', _RECORDED_GRASPS))
-            if flag.value is not None},
+        checkpoint=_CHECKPOINT.value, init=_INIT.value, sgs_sector_deg=_SGS_SECTOR.value,
         video_seconds=_VIDEO_SECONDS.value if _VIDEO.value else 0.0, camera=_CAMERA.value,
         noise=parse_noise(_NOISE.value), perturbation_force=_PERTURBATION_FORCE.value,
         perturbation_rate=_PERTURBATION_RATE.value)

@@ -32,19 +32,16 @@ from agents.ppo import fingers
 from agents.ppo import loading
 from agents.ppo import run_logs
 from dmgait import atomic
-from dmgait import initializers
 from dmgait import task as task_module
 
 _TASK = flags.DEFINE_string('task', 'gait_sphere_z', 'Task of the hand domain.')
 _NUM_STEPS = flags.DEFINE_integer('num_steps', 5_000_000, 'Environment steps to train for.')
 _NUM_WORKERS = flags.DEFINE_integer('num_workers', os.cpu_count(), 'Ray workers collecting experience.')
 _SEED = flags.DEFINE_integer('seed', 0, 'Seed of the networks, the workers and their episodes.')
-_INIT = flags.DEFINE_enum('init', 'sgs', ['sgs', 'fixed', 'recorded'], 'Initial states: Stable Grasp Sampling, the fixed grasp, or the states of --recorded_grasps.')
-_RECORDED_GRASPS = flags.DEFINE_string('recorded_grasps', None, 'With --init recorded: a bank of recorded states (agents/record_handovers.py), such as the grasps another axis\'s policy hands over.')
+_INIT = flags.DEFINE_enum('init', 'sgs', ['sgs', 'fixed'], 'Initial states: Stable Grasp Sampling or the fixed grasp.')
 _OBSERVATIONS = flags.DEFINE_list('observations', ['q', 'q_d', 'c', 't_n', 'n_hat'],
                                   'Observation components the policy sees (the paper\'s ablations).')
 _SGS_SECTOR = flags.DEFINE_float('sgs_sector', 120.0, 'Width (degrees) of each finger\'s sector of the SGS annulus (the task\'s default is 40; 72 splits the whole annulus among the five fingers): sectors wider than that overlap and stagger the fingers\' rolls, so that one finger reaches its limit while the others still have range, the state in which a gait lifts it.')
-_SGS_ORIENTATIONS = flags.DEFINE_enum('sgs_orientations', 'axis', list(initializers.ORIENTATIONS), 'The object\'s orientations in SGS grasps: turns about the task\'s axis (the paper\'s), or uniform over rotations, as re-orientation hands them over from another axis\'s policy (docs/results.md).')
 _ACTION_SCALE = flags.DEFINE_float('action_scale', task_module.ACTION_SCALE, 'Set-point change (rad) per control step at action 1 (the task\'s default: 1 rad/s).')
 _DROP_PENALTY = flags.DEFINE_float('drop_penalty', 50.0, 'Reward lost on the step that drops the object (0: the paper\'s eq. 2 alone; see docs/lab.md).')
 _PHYSICS = flags.DEFINE_string('physics', '', 'MuJoCo step and solver settings that differ from every task\'s default (dmgait.task.PHYSICS, 10 ms steps), as key=value pairs: timestep=0.005,iterations=50.')
@@ -84,12 +81,9 @@ def main(argv):
       cli.fail(f'--physics: {e}')
     settings = dict(task=_TASK.value, init=_INIT.value, seed=_SEED.value,
                     drop_penalty=_DROP_PENALTY.value, action_scale=_ACTION_SCALE.value,
-                    sgs_sector_deg=_SGS_SECTOR.value, sgs_orientations=_SGS_ORIENTATIONS.value,
-                    observations=list(_OBSERVATIONS.value),
+                    sgs_sector_deg=_SGS_SECTOR.value, observations=list(_OBSERVATIONS.value),
                     physics=dataclasses.asdict(physics), num_steps=_NUM_STEPS.value,
                     num_workers=_NUM_WORKERS.value)
-    if _RECORDED_GRASPS.value:
-      settings['recorded_grasps'] = _RECORDED_GRASPS.value
     if _INIT_FROM.value:
       try:
         source = loading.load_run(_INIT_FROM.value)

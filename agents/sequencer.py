@@ -30,9 +30,9 @@ from dmgait import task as task_module
 
 SENSING = ('object', 'hand')
 # A switch of axis waits until this many fingertips sense a contact...
-FIRM_CONTACTS = 4
+_FIRM_CONTACTS = 4
 # ...or this many control steps (1 s) have passed.
-MAX_WAIT_STEPS = 20
+_MAX_WAIT_STEPS = 20
 # How far (rad) a plan may stop short of the target: within the task's tolerance.
 _PLAN_TOLERANCE = reorientation.TOLERANCE / 2
 # The axes the policies turn about, in the hand frame.
@@ -103,7 +103,7 @@ class Sequencer(core.Actor):
       return np.zeros(len(observation['hand/joint_setpoints']))
     contacts = int(np.count_nonzero(np.asarray(observation['hand/fingertip_contact_forces'])))
     switching = self.axis is not None and self.axis != self.turns[0][0]
-    if switching and contacts < FIRM_CONTACTS and self._waited < MAX_WAIT_STEPS:
+    if switching and contacts < _FIRM_CONTACTS and self._waited < _MAX_WAIT_STEPS:
       self._waited += 1
       self.waits += 1
     else:

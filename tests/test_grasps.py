@@ -168,32 +168,6 @@ def test_fingertips_start_spread_over_their_sectors(make_env, tmp_path, sector_d
   assert 0.7 * sector_deg / 2 < spread < sector_deg / 2 + 4.0
 
 
-def _axis_tilts(env, count):
-  """The angle (rad) between each banked object's own task axis and the hand's."""
-  tilts = []
-  for index in range(count):
-    env.task.initializer.restore(env.physics, index)
-    env.physics.forward()
-    frame = env.physics.bind(env.task.hand.palm_frame).xmat.reshape(3, 3)
-    orientation = frame.T @ env.physics.data.xmat[env.task.object.body_id].reshape(3, 3)
-    tilts.append(np.arccos(np.clip(env.task.axis @ orientation @ env.task.axis, -1.0, 1.0)))
-  return np.array(tilts)
-
-
-def test_uniform_orientations_turn_the_object_every_way_and_the_default_about_the_axis(
-    make_env, tmp_path):
-  about_axis = make_env('gait_cube_x', bank_size=40, cache_dir=str(tmp_path))
-  uniform = make_env('gait_cube_x', bank_size=40, cache_dir=str(tmp_path),
-                     orientations='uniform')
-  about_axis.reset()
-  uniform.reset()
-  # The default tilts the object's axis by at most max_tilt (0.15 rad); settling
-  # tips a few grasps further.
-  assert np.percentile(_axis_tilts(about_axis, 40), 90) < 0.3
-  # Uniform rotations put the axis anywhere: beyond 45 degrees for about 85 % of them.
-  assert np.mean(_axis_tilts(uniform, 40) > np.pi / 4) > 0.6
-
-
 @pytest.mark.parametrize('rotation_axis, expected', [
     ((0, 0, 1), 0.1), ((0, 0, -1), -0.1), ((1, 0, 0), 0.0),
     ((1, 0, 1), 0.1 / np.sqrt(2))])

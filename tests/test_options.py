@@ -38,18 +38,6 @@ from dmgait import task as task_module
      r'settle_time must be > 0 \(s\), got 0'),
     (lambda: suite.load('hand', 'gait_sphere_z', task_kwargs={'sector': -1.0}),
      r'sector must be > 0 \(rad\), got -1.0'),
-    (lambda: suite.load('hand', 'gait_cube_x', task_kwargs={'orientations': 'any'}),
-     r"Unknown orientations 'any'; allowed: axis, uniform"),
-    (lambda: suite.load('hand', 'gait_cube_x', task_kwargs={'init': 'fixed',
-                                                              'orientations': 'uniform'}),
-     "orientations: not options for init='fixed'"),
-    (lambda: suite.load('hand', 'gait_cube_x', task_kwargs={'init': 'recorded'}),
-     "init='recorded' and recorded_grasps .* go together"),
-    (lambda: suite.load('hand', 'gait_cube_x', task_kwargs={'recorded_grasps': 'bank.npz'}),
-     "init='recorded' and recorded_grasps .* go together"),
-    (lambda: suite.load('hand', 'gait_cube_x', task_kwargs={
-        'init': 'recorded', 'recorded_grasps': 'bank.npz', 'sector': 1.0}),
-     "sector: not options for init='recorded'"),
     (lambda: suite.load('hand', 'gait_sphere_z', task_kwargs={'physics': {'timestep': 0.003}}),
      'physics timestep must divide the control step'),
 ])

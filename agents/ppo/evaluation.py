@@ -58,12 +58,11 @@ def report(episodes):
 
 
 def evaluate_run(run_dir, episodes, seed, task=None, checkpoint=None, init=None,
-                 settings_overrides=None, video_seconds=0.0, camera='close', **task_overrides):
+                 sgs_sector_deg=None, video_seconds=0.0, camera='close', **task_overrides):
   """Evaluates a run's greedy policy on its task, or on `task` (another object or axis).
 
-  `settings_overrides` replace some of the run's settings (config.json's
-  sgs_sector_deg, sgs_orientations); `task_overrides` are task options beyond
-  the run's own (noise, perturbation_force, perturbation_rate). Returns (result, frames): `report`'s
+  `task_overrides` are task options beyond the run's own (noise,
+  perturbation_force, perturbation_rate). Returns (result, frames): `report`'s
   numbers with what was evaluated, and the first episode's frames.
 
   Raises:
@@ -75,7 +74,8 @@ def evaluate_run(run_dir, episodes, seed, task=None, checkpoint=None, init=None,
   from dmgait import suite  # pylint: disable=g-import-not-at-top
   from agents.ppo import collection  # pylint: disable=g-import-not-at-top
   task = task or settings['task']
-  settings = dict(settings, **(settings_overrides or {}))
+  if sgs_sector_deg is not None:
+    settings = dict(settings, sgs_sector_deg=sgs_sector_deg)
   task_kwargs = loading.task_kwargs(settings, init, random=seed, **task_overrides)
   env = metrics.PhysicalMetrics(suite.load(
       'hand', task, task_kwargs=task_kwargs,
@@ -89,8 +89,5 @@ def evaluate_run(run_dir, episodes, seed, task=None, checkpoint=None, init=None,
   result = dict(task=task, run=str(run_dir), checkpoint_iteration=int(saved['iteration']),
                 env_steps_trained=int(saved['env_steps']), **report(summaries),
                 noise=task_kwargs.get('noise', {}),
-                perturbation_force=task_kwargs.get('perturbation_force', 0.0),
-                init=task_kwargs['init'], sgs_orientations=(
-                    task_kwargs.get('orientations', 'axis') if task_kwargs['init'] == 'sgs'
-                    else None), recorded_grasps=task_kwargs.get('recorded_grasps'))
+                perturbation_force=task_kwargs.get('perturbation_force', 0.0))
   return result, frames

@@ -27,10 +27,6 @@ def task_kwargs(settings, init=None, **overrides):
     kwargs['action_scale'] = settings['action_scale']
   if init == 'sgs' and 'sgs_sector_deg' in settings:  # Older runs used the default.
     kwargs['sector'] = math.radians(settings['sgs_sector_deg'])
-  if init == 'sgs' and settings.get('sgs_orientations', 'axis') != 'axis':
-    kwargs['orientations'] = settings['sgs_orientations']
-  if init == 'recorded':  # None: the task says what is missing.
-    kwargs['recorded_grasps'] = settings.get('recorded_grasps')
   return dict(kwargs, **overrides)
 
 

@@ -8,17 +8,13 @@ from dmgait import grasp
 from dmgait import grasp_bank
 from dmgait.initializers import settled_grasps
 
-# The object's orientations: turns about the task's axis (the paper's), or any.
-ORIENTATIONS = ('axis', 'uniform')
-
 
 class StableGraspSampler(settled_grasps.SettledGrasps):
   """Stable Grasp Sampling: diverse settled grasps with at least `min_contacts`.
 
   Object pose: the grasp centre plus Gaussian noise; orientation a uniform turn
   about the task's axis of the object's canonical pose, then a small tilt about
-  a random perpendicular axis ('axis'), or any orientation ('uniform': the
-  grasps that another axis's policy hands over, as in re-orientation). Hand pose: each fingertip's centre drawn in an
+  a random perpendicular axis. Hand pose: each fingertip's centre drawn in an
   annulus around the object, in that finger's sector, whose inner radius lies
   inside the object and outer radius outside it, so that a fingertip is about
   as likely to touch as to stay free.
@@ -27,7 +23,7 @@ class StableGraspSampler(settled_grasps.SettledGrasps):
   def __init__(self, hand, obj, axis, bank_size=1000, settle_time=0.5,
                min_contacts=2, annulus=(0.7, 1.3), sector=np.deg2rad(40.0),
                height_spread=0.4, position_noise=0.005, max_tilt=0.15, seed=0,
-               cache_dir=None, orientations='axis'):
+               cache_dir=None):
     """Initializes the sampler.
 
     Args:
@@ -47,23 +43,13 @@ class StableGraspSampler(settled_grasps.SettledGrasps):
       max_tilt: largest tilt (rad) of the object's axis away from the task axis.
       seed: the seed of the bank; episodes draw from it with their own seed.
       cache_dir: where banks are kept; `grasp_bank.default_dir()` if None.
-      orientations: one of `ORIENTATIONS`; with 'uniform' the object's
-        orientation is drawn uniformly over rotations (`max_tilt` unused).
-
-    Raises:
-      ValueError: unknown `orientations`.
     """
-    if orientations not in ORIENTATIONS:
-      raise ValueError(f'Unknown orientations {orientations!r}; allowed: '
-                       f'{", ".join(ORIENTATIONS)}.')
     super().__init__(hand, obj, axis, settle_time)
     self._sampler = dict(
         bank_size=int(bank_size), min_contacts=int(min_contacts),
         annulus=[float(a) for a in annulus], sector=float(sector),
         height_spread=float(height_spread), position_noise=float(position_noise),
         max_tilt=float(max_tilt), seed=int(seed))
-    if orientations != 'axis':  # The default's banks keep the key they had before the option.
-      self._sampler['orientations'] = orientations
     self._cache_dir = cache_dir
 
   def _params(self):
@@ -104,15 +90,11 @@ class StableGraspSampler(settled_grasps.SettledGrasps):
     """Draws (object position, object quaternion, fingertip targets), hand frame."""
     s = self._sampler
     position = np.array(grasp.GRASP_CENTRE) + rng.normal(0.0, s['position_noise'], 3)
-    if s.get('orientations') == 'uniform':  # A normalised 4-D Gaussian: uniform over rotations.
-      quaternion = rng.normal(size=4)
-      quaternion /= np.linalg.norm(quaternion)
-    else:
-      turn = geometry.axis_angle_quat(self._axis, rng.uniform(0.0, 2 * np.pi))
-      tilt_axis = np.cross(self._axis, rng.normal(size=3))
-      tilt = geometry.axis_angle_quat(tilt_axis / np.linalg.norm(tilt_axis),
-                                      rng.uniform(0.0, s['max_tilt']))
-      quaternion = geometry.mul_quat(tilt, turn)
+    turn = geometry.axis_angle_quat(self._axis, rng.uniform(0.0, 2 * np.pi))
+    tilt_axis = np.cross(self._axis, rng.normal(size=3))
+    tilt = geometry.axis_angle_quat(tilt_axis / np.linalg.norm(tilt_axis),
+                            rng.uniform(0.0, s['max_tilt']))
+    quaternion = geometry.mul_quat(tilt, turn)
     count = len(self._hand.fingertips)
     azimuth = self._hand.finger_azimuths + rng.uniform(-0.5, 0.5, count) * s['sector']
     height = rng.uniform(-1.0, 1.0, count) * s['height_spread']

@@ -17,9 +17,9 @@ SUITE = containers.TaggedTasks()
 
 AXES = collections.OrderedDict(
     x=(1.0, 0.0, 0.0), y=(0.0, 1.0, 0.0), z=(0.0, 0.0, 1.0))
-INITIALIZERS = ('sgs', 'fixed', 'recorded')
+INITIALIZERS = ('sgs', 'fixed')
 NOISE_KEYS = ('q', 'q_d', 'c', 't_n')
-_SGS_ONLY = ('bank_size', 'cache_dir', 'sector', 'orientations')  # Options of the sampler alone.
+_SGS_ONLY = ('bank_size', 'cache_dir', 'sector')  # Options of the sampler alone.
 
 
 @dataclasses.dataclass(frozen=True)
@@ -27,8 +27,7 @@ class TaskOptions:
   """Every option of a hand task (`suite.load`'s `task_kwargs`), checked here.
 
   Attributes:
-    init: 'sgs' (Stable Grasp Sampling), 'fixed' (all five fingertips), or
-      'recorded' (the states of `recorded_grasps`).
+    init: 'sgs' (Stable Grasp Sampling) or 'fixed' (all five fingertips).
     observations: the components of eq. 1 the policy sees, a non-empty subset
       of q, q_d, c, t_n, n_hat.
     noise: observation noise, a dict with any of q (rad), q_d (rad), c (m) and
@@ -49,11 +48,6 @@ class TaskOptions:
     bank_size: with sgs, how many grasps the bank holds.
     cache_dir: with sgs, where banks are kept.
     sector: with sgs, the width (rad) of each finger's sector of the annulus.
-    orientations: with sgs, the object's orientations, one of
-      `initializers.ORIENTATIONS`: turns about the task's axis ('axis', the
-      paper's; None), or any ('uniform').
-    recorded_grasps: with recorded, the bank file of recorded states
-      (`agents/record_handovers.py`).
     targets: the reorient tasks' target orientations, one of
       `reorientation.TARGETS`; None for 'uniform'.
   """
@@ -71,8 +65,6 @@ class TaskOptions:
   bank_size: int = None
   cache_dir: str = None
   sector: float = None
-  orientations: str = None
-  recorded_grasps: str = None
   targets: str = None
 
   @classmethod
@@ -115,22 +107,11 @@ class TaskOptions:
     sgs_only = [name for name in _SGS_ONLY if getattr(self, name) is not None]
     if self.init == 'fixed' and sgs_only:
       raise ValueError(f'{", ".join(sgs_only)}: not options for init=\'fixed\', which '
-                       'takes settle_time only (bank_size, cache_dir, sector and orientations are '
-                       'SGS\'s).')
-    if (self.init == 'recorded') != (self.recorded_grasps is not None):
-      raise ValueError('init=\'recorded\' and recorded_grasps (the bank file of recorded '
-                       f'states) go together; got init={self.init!r}, '
-                       f'recorded_grasps={self.recorded_grasps!r}.')
-    if self.init == 'recorded' and (sgs_only or self.settle_time is not None):
-      raise ValueError(f'{", ".join(sgs_only + ["settle_time"] * (self.settle_time is not None))}'
-                       ': not options for init=\'recorded\', whose states are recorded.')
+                       'takes settle_time only (bank_size, cache_dir and sector are SGS\'s).')
     if self.bank_size is not None and self.bank_size < 1:
       raise ValueError(f'bank_size must be at least 1, got {self.bank_size}.')
     if self.sector is not None and not self.sector > 0:
       raise ValueError(f'sector must be > 0 (rad), got {self.sector}.')
-    if self.orientations is not None and self.orientations not in initializers.ORIENTATIONS:
-      raise ValueError(f'Unknown orientations {self.orientations!r}; allowed: '
-                       f'{", ".join(initializers.ORIENTATIONS)}.')
     if self.targets is not None and self.targets not in reorientation.TARGETS:
       raise ValueError(f'Unknown targets {self.targets!r}; allowed: '
                        f'{", ".join(reorientation.TARGETS)}.')
@@ -153,8 +134,6 @@ def _entities(shape, axis, options):
            if getattr(options, name) is not None}
   if options.init == 'sgs':
     initializer = initializers.StableGraspSampler(hand, obj, axis, **given)
-  elif options.init == 'recorded':
-    initializer = initializers.RecordedGrasps(hand, obj, axis, options.recorded_grasps)
   else:
     initializer = initializers.FixedGrasp(hand, obj, axis, **given)
   return hand, obj, initializer
