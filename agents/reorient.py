@@ -100,6 +100,7 @@ def episode(env, sequencer, video=None):
 
 def report(episodes):
   successes = [e for e in episodes if e['success']]
+  drops = [e for e in episodes if e['dropped']]
   return dict(
       episodes=len(episodes),
       success_rate=len(successes) / len(episodes),
@@ -108,13 +109,12 @@ def report(episodes):
       over_predicted_median=(float(np.median([e['seconds'] / max(e['predicted_seconds'], 0.05)
                                               for e in successes])) if successes else None),
       predicted_seconds_median=float(np.median([e['predicted_seconds'] for e in episodes])),
-      drop_rate=sum(e['dropped'] for e in episodes) / len(episodes),
+      drop_rate=len(drops) / len(episodes),
       # Which policy held the object when it fell, and for how long it had.
-      drops_by_axis={axis: sum(e['dropped'] and e['last_axis'] == axis for e in episodes)
+      drops_by_axis={axis: sum(e['last_axis'] == axis for e in drops)
                      for axis in sequencer_module.AXES},
       seconds_since_take_over_at_drop_median=(float(np.median(
-          [e['seconds_since_take_over'] for e in episodes if e['dropped']]))
-          if any(e['dropped'] for e in episodes) else None),
+          [e['seconds_since_take_over'] for e in drops])) if drops else None),
       final_error_rad_median=float(np.median([e['final_error_rad'] for e in episodes])))
 
 
