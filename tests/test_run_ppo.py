@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from agents.ppo import loading
+from agents.ppo import run_logs
 from dmgait import task as task_module
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -104,7 +105,7 @@ def test_a_run_with_wide_sectors_an_action_scale_and_its_physics_evaluates_as_tr
   run_dir = tmp_path / 'run'
   result = run('run_ppo.py', '--num_steps', '512', '--num_workers', '1', '--run_dir',
                str(run_dir), '--sgs_sector', '72', '--action_scale', '0.04', '--physics',
-               'timestep=0.005', *TINY)
+               'timestep=0.005', '--perturbation_force', '20', *TINY)
   assert result.returncode == 0, result.stderr[-3000:]
   settings = json.loads((run_dir / 'config.json').read_text())
   assert settings['sgs_sector_deg'] == 72
@@ -115,6 +116,10 @@ def test_a_run_with_wide_sectors_an_action_scale_and_its_physics_evaluates_as_tr
       drop_penalty=settings['drop_penalty'], action_scale=0.04,
       sector=pytest.approx(np.deg2rad(72)), physics=physics)
   assert 'sector' not in loading.task_kwargs(settings, 'fixed')
+  # Its training episodes pushed the object, 20 N: out of every grasp; its
+  # evaluation does not, unless asked.
+  assert loading.training_task_kwargs(settings)['perturbation_force'] == 20
+  assert [float(row['drop_rate']) for row in run_logs.read(run_dir / 'metrics.csv')] == [1.0, 1.0]
   result = run('evaluate.py', '--run', str(run_dir), '--episodes', '1', '--json')
   assert result.returncode == 0, result.stderr[-3000:]
 

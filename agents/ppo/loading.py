@@ -30,6 +30,12 @@ def task_kwargs(settings, init=None, **overrides):
   return dict(kwargs, **overrides)
 
 
+def training_task_kwargs(settings, **overrides):
+  """The task options of a run's training episodes: its evaluation's, and its disturbances."""
+  return task_kwargs(settings, perturbation_force=settings.get('perturbation_force', 0.0),
+                     **overrides)
+
+
 # What shapes a run's networks and their inputs: a run can start from another's
 # learner state only where these agree.
 _NETWORK_SETTINGS = ('hidden_sizes', 'finger_shared', 'finger_index', 'privileged_value')
