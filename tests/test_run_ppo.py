@@ -100,7 +100,7 @@ def test_a_run_with_a_privileged_value_and_a_finger_shared_policy_trains_and_eva
   assert 'rotation_rad_median' in json.loads(result.stdout.strip().splitlines()[-1])
 
 
-def test_a_run_with_wide_sectors_an_action_scale_and_its_physics_evaluates_as_trained(
+def test_a_run_with_wide_sectors_an_action_scale_physics_and_pushes_evaluates_as_trained(
     tmp_path):
   run_dir = tmp_path / 'run'
   result = run('run_ppo.py', '--num_steps', '512', '--num_workers', '1', '--run_dir',
