@@ -57,7 +57,8 @@ def _read(path, key):
   return arrays
 
 
-def _write(path, key, bank):
+def write(path, key, bank):
+  """Saves `bank` with `key` at `path`, atomically."""
   buffer = io.BytesIO()
   np.savez(buffer, key=np.array(key), **bank)
   atomic.write_bytes(path, buffer.getvalue())
@@ -82,5 +83,5 @@ def load_or_build(path, key, build):
       if bank is not None:
         return bank
   bank = build()
-  _write(path, key, bank)
+  write(path, key, bank)
   return bank

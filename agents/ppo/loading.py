@@ -31,9 +31,11 @@ def task_kwargs(settings, init=None, **overrides):
 
 
 def training_task_kwargs(settings, **overrides):
-  """The task options of a run's training episodes: its evaluation's, and its disturbances."""
+  """The task options of a run's training episodes: its evaluation's, its disturbances
+  and its take-over starts."""
+  starts = {key: settings[key] for key in ('takeovers', 'takeover_fraction') if key in settings}
   return task_kwargs(settings, perturbation_force=settings.get('perturbation_force', 0.0),
-                     **overrides)
+                     **starts, **overrides)
 
 
 # What shapes a run's networks and their inputs: a run can start from another's
