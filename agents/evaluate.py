@@ -36,7 +36,6 @@ _EPISODES = flags.DEFINE_integer('episodes', 20, 'Episodes to run.')
 _SEED = flags.DEFINE_integer('seed', 1000, 'Seed of the evaluation episodes.')
 _INIT = flags.DEFINE_enum('init', None, ['sgs', 'fixed'], 'Initial states; default the run\'s.')
 _SGS_SECTOR = flags.DEFINE_float('sgs_sector', None, 'Width (degrees) of each finger\'s SGS sector; default the run\'s.')
-_TAKEOVERS = flags.DEFINE_string('takeovers', None, 'Start every episode from a take-over of this bank (agents/reorient.py --record_takeovers) instead of SGS.')
 _NOISE = flags.DEFINE_list('noise', [], 'Observation noise, e.g. q=0.05,c=0.005,t_n=0.25.')
 _PERTURBATION_FORCE = flags.DEFINE_float('perturbation_force', 0.0, 'Random force on the object (N).')
 _PERTURBATION_RATE = flags.DEFINE_float('perturbation_rate', 10.0, 'How often the force is redrawn (Hz).')
@@ -70,8 +69,7 @@ def main(argv):
         checkpoint=_CHECKPOINT.value, init=_INIT.value, sgs_sector_deg=_SGS_SECTOR.value,
         video_seconds=_VIDEO_SECONDS.value if _VIDEO.value else 0.0, camera=_CAMERA.value,
         noise=parse_noise(_NOISE.value), perturbation_force=_PERTURBATION_FORCE.value,
-        perturbation_rate=_PERTURBATION_RATE.value,
-        **(dict(takeovers=_TAKEOVERS.value, takeover_fraction=1.0) if _TAKEOVERS.value else {}))
+        perturbation_rate=_PERTURBATION_RATE.value)
   except (checkpoints.CheckpointError, ValueError) as e:
     cli.fail(e)
   if _VIDEO.value:

@@ -8,8 +8,6 @@ Runs `agents/sequencer.py` on `reorient_<object>` with the trained policies
 (the object's pose, or the hand's own) it prints the success rate within the
 task's 60 s, the time to success against the plan's time at those rates, the
 drops (and which policy was acting), and the final orientation error.
-`--record_takeovers` also keeps the state at every switch of axis, a bank per
-axis that the axis policies can train from (`run_ppo.py --takeovers`).
 """
 
 import json
@@ -28,12 +26,9 @@ from agents import sequencer as sequencer_module
 from agents.ppo import checkpoints
 from agents.ppo import loading
 from dmgait import frames
-from dmgait import grasp_bank
 from dmgait import objects
 from dmgait import reorientation
 from dmgait import task as task_module
-from dmgait.initializers import settled_grasps
-from dmgait.initializers import take_over_starts
 
 _OBJECT = flags.DEFINE_enum('object', 'sphere', list(objects.SHAPES), 'The object to re-orient.')
 _EPISODES = flags.DEFINE_integer('episodes', 50, 'Episodes per sensing.')
@@ -44,7 +39,6 @@ _X_RUN = flags.DEFINE_string('x_run', None, 'The x-axis pivoting policy\'s run; 
 _INIT = flags.DEFINE_enum('init', 'sgs', ['sgs', 'fixed'], 'Initial grasps: Stable Grasp Sampling or the fixed grasp.')
 _SEED = flags.DEFINE_integer('seed', 2000, 'Seed of the episodes (the same targets for every sensing).')
 _VIDEO = flags.DEFINE_string('video', None, 'Write the first episode of the first sensing as an mp4 here.')
-_RECORD_TAKEOVERS = flags.DEFINE_string('record_takeovers', None, 'Keep the state at every switch of axis in this folder, as <object>_<axis>.npz: the take-overs of that axis\'s policy, to train from with run_ppo.py --takeovers.')
 _JSON = flags.DEFINE_bool('json', False, 'Print one JSON object instead of a table.')
 
 # The task options both policies must share: they act in one environment.
@@ -74,9 +68,8 @@ def load_runs(runs):
   return policies, rates, settings['z']
 
 
-def episode(env, sequencer, video=None, takeovers=None):
-  """One episode of `sequencer`; its summary, its frames into `video` if a list,
-  and the state at each switch of axis into `takeovers[axis]` if a dict."""
+def episode(env, sequencer, video=None):
+  """One episode of `sequencer`; its summary, and its frames into `video` if a list."""
   timestep = env.reset()
   sequencer.observe_first(timestep)
   acting, taken_over = {}, 0.0  # Seconds each axis's policy acted; when the last took over.
@@ -85,9 +78,6 @@ def episode(env, sequencer, video=None, takeovers=None):
     action = sequencer.select_action(timestep.observation)
     if sequencer.axis != before:
       taken_over = float(env.physics.time())
-      if takeovers is not None and before is not None and sequencer.axis is not None:
-        takeovers.setdefault(sequencer.axis, []).append(
-            settled_grasps.snapshot(env.physics, env.task.grasp_state))
     if sequencer.axis:
       acting[sequencer.axis] = acting.get(sequencer.axis, 0.0) + task_module.CONTROL_TIMESTEP
     timestep = env.step(action)
@@ -150,23 +140,17 @@ def main(argv):
     cli.fail(f'{e}; train the axis policies first (docs/results.md)')
   env = make_env(settings)
   keys, action_size = collection.observation_keys(env), env.action_spec().shape[0]
-  bank_key = take_over_starts.bank_key(env.physics.model.ptr)
   env.close()
   actors = {axis: loading.greedy_actor(config, saved, keys, action_size)
             for axis, (config, saved) in policies.items()}
   results, video = {}, []
-  takeovers = {} if _RECORD_TAKEOVERS.value else None
   for sensing in _SENSING.value:
     env = make_env(settings)  # The same seed: the same targets for each sensing.
     sequencer = sequencer_module.Sequencer(actors, rates, sensing)
     episodes = [episode(env, sequencer, video if _VIDEO.value and i == 0 and not results
-                        else None, takeovers) for i in range(_EPISODES.value)]
+                        else None) for i in range(_EPISODES.value)]
     env.close()
     results[sensing] = dict(report(episodes), episodes_detail=episodes)
-  for axis, rows in (takeovers or {}).items():
-    path = pathlib.Path(_RECORD_TAKEOVERS.value) / f'{shape}_{axis}.npz'
-    grasp_bank.write(path, bank_key, settled_grasps.stack(rows, len(rows)))
-    print(f'{len(rows)} take-overs of the {axis}-axis policy: {path}', file=sys.stderr)
   if _VIDEO.value:
     import imageio  # pylint: disable=g-import-not-at-top
     imageio.mimwrite(_VIDEO.value, video, fps=round(1 / task_module.CONTROL_TIMESTEP))

@@ -44,8 +44,6 @@ _OBSERVATIONS = flags.DEFINE_list('observations', ['q', 'q_d', 'c', 't_n', 'n_ha
 _SGS_SECTOR = flags.DEFINE_float('sgs_sector', 120.0, 'Width (degrees) of each finger\'s sector of the SGS annulus (the task\'s default is 40; 72 splits the whole annulus among the five fingers): sectors wider than that overlap and stagger the fingers\' rolls, so that one finger reaches its limit while the others still have range, the state in which a gait lifts it.')
 _ACTION_SCALE = flags.DEFINE_float('action_scale', task_module.ACTION_SCALE, 'Set-point change (rad) per control step at action 1 (the task\'s default: 1 rad/s).')
 _DROP_PENALTY = flags.DEFINE_float('drop_penalty', 50.0, 'Reward lost on the step that drops the object (0: the paper\'s eq. 2 alone; see docs/lab.md).')
-_TAKEOVERS = flags.DEFINE_string('takeovers', None, 'A bank of the states a re-orientation hands this axis\'s policy (agents/reorient.py --record_takeovers); --takeover_fraction of the training episodes start from them, the others from SGS. Evaluation is from SGS unless asked (agents/evaluate.py --takeovers).')
-_TAKEOVER_FRACTION = flags.DEFINE_float('takeover_fraction', 0.5, 'With --takeovers: the share of training episodes that start from a take-over.', lower_bound=0.0, upper_bound=1.0)
 _PERTURBATION_FORCE = flags.DEFINE_float('perturbation_force', 0.0, 'Random force (N) on the object in training episodes, redrawn at 10 Hz, as Hora trains; 0 for none. Evaluation is without it unless asked (agents/evaluate.py --perturbation_force).', lower_bound=0.0)
 _PHYSICS = flags.DEFINE_string('physics', '', 'MuJoCo step and solver settings that differ from every task\'s default (dmgait.task.PHYSICS, 10 ms steps), as key=value pairs: timestep=0.005,iterations=50.')
 _RUN_DIR = flags.DEFINE_string('run_dir', None, 'Where the run lives; default runs/<task>.')
@@ -88,8 +86,6 @@ def main(argv):
                     perturbation_force=_PERTURBATION_FORCE.value,
                     physics=dataclasses.asdict(physics), num_steps=_NUM_STEPS.value,
                     num_workers=_NUM_WORKERS.value)
-    if _TAKEOVERS.value:
-      settings.update(takeovers=_TAKEOVERS.value, takeover_fraction=_TAKEOVER_FRACTION.value)
     if _INIT_FROM.value:
       try:
         source = loading.load_run(_INIT_FROM.value)
@@ -99,12 +95,11 @@ def main(argv):
                                    env_steps=source[2]['env_steps'])
 
   # 2. The task and the config, checked before any worker starts; a missing
-  # grasp bank is built here once, with a progress bar, not in every worker,
-  # and a missing bank of take-overs is named.
+  # grasp bank is built here once, with a progress bar, not in every worker.
   from dmgait import suite  # pylint: disable=g-import-not-at-top
   try:
     probe = suite.load('hand', settings['task'],
-                       task_kwargs=loading.training_task_kwargs(settings, log_observables=True))
+                       task_kwargs=loading.task_kwargs(settings, log_observables=True))
     if not _RESUME.value:  # A resumed run keeps its own config.
       config = config_module.from_flags(finger_shared=fingers.finger_shared_for(
           flags.FLAGS.finger_shared, probe.task.axis, settings['task']))
@@ -115,9 +110,9 @@ def main(argv):
         config, builder_module.environment_sizes(probe, config), settings['task'],
         loading.training_task_kwargs(settings, log_observables=config.privileged_value),
         settings['seed'], settings['num_workers'])
-    probe.reset()
   except ValueError as e:
     cli.fail(e)
+  probe.reset()
   probe.close()
   run_dir.mkdir(parents=True, exist_ok=True)
   atomic.write_bytes(run_dir / 'config.json', json.dumps(settings, indent=2).encode())

@@ -57,8 +57,7 @@ def _read(path, key):
   return arrays
 
 
-def write(path, key, bank):
-  """Saves `bank` with `key` at `path`, atomically."""
+def _write(path, key, bank):
   buffer = io.BytesIO()
   np.savez(buffer, key=np.array(key), **bank)
   atomic.write_bytes(path, buffer.getvalue())
@@ -83,5 +82,5 @@ def load_or_build(path, key, build):
       if bank is not None:
         return bank
   bank = build()
-  write(path, key, bank)
+  _write(path, key, bank)
   return bank

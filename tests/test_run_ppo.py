@@ -166,9 +166,6 @@ def test_bad_input_gives_one_line_errors(tmp_path):
   _one_line_error(run('run_ppo.py', '--resume', '--run_dir', str(tmp_path / 'missing')),
                   'no run directory')
   _one_line_error(run('evaluate.py', '--run', str(tmp_path / 'missing')), 'no run directory')
-  _one_line_error(run('run_ppo.py', '--task', 'gait_cube_x', '--takeovers',
-                      str(tmp_path / 'none.npz'), '--run_dir', str(tmp_path / 'l')),
-                  'record them with: python agents/reorient.py --object cube')
   # A run whose only checkpoint is corrupt.
   run_dir = tmp_path / 'corrupt'
   assert run('run_ppo.py', '--num_steps', '256', '--num_workers', '1', '--run_dir',

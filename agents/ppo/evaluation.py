@@ -62,7 +62,7 @@ def evaluate_run(run_dir, episodes, seed, task=None, checkpoint=None, init=None,
   """Evaluates a run's greedy policy on its task, or on `task` (another object or axis).
 
   `task_overrides` are task options beyond the run's own (noise,
-  perturbation_force, perturbation_rate, takeovers). Returns (result, frames): `report`'s
+  perturbation_force, perturbation_rate). Returns (result, frames): `report`'s
   numbers with what was evaluated, and the first episode's frames.
 
   Raises:
@@ -89,6 +89,5 @@ def evaluate_run(run_dir, episodes, seed, task=None, checkpoint=None, init=None,
   result = dict(task=task, run=str(run_dir), checkpoint_iteration=int(saved['iteration']),
                 env_steps_trained=int(saved['env_steps']), **report(summaries),
                 noise=task_kwargs.get('noise', {}),
-                perturbation_force=task_kwargs.get('perturbation_force', 0.0),
-                **({'takeovers': task_kwargs['takeovers']} if 'takeovers' in task_kwargs else {}))
+                perturbation_force=task_kwargs.get('perturbation_force', 0.0))
   return result, frames

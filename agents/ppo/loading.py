@@ -31,11 +31,9 @@ def task_kwargs(settings, init=None, **overrides):
 
 
 def training_task_kwargs(settings, **overrides):
-  """The task options of a run's training episodes: its evaluation's, its disturbances
-  and its take-over starts."""
-  starts = {key: settings[key] for key in ('takeovers', 'takeover_fraction') if key in settings}
+  """The task options of a run's training episodes: its evaluation's, and its disturbances."""
   return task_kwargs(settings, perturbation_force=settings.get('perturbation_force', 0.0),
-                     **starts, **overrides)
+                     **overrides)
 
 
 # What shapes a run's networks and their inputs: a run can start from another's

@@ -157,10 +157,9 @@ class SettledGrasps(composer.Initializer):
     self.ensure_bank(physics)
     self.restore(physics, random_state.randint(len(self._bank['qpos'])))
 
-  def restore(self, physics, index, bank=None):
-    """Puts the simulation in grasp `index` of `bank` (default this one's)."""
-    bank = self._bank if bank is None else bank
-    place(physics, {name: bank[name][index] for name in ('qpos', 'qvel', 'ctrl')})
+  def restore(self, physics, index):
+    """Puts the simulation in banked grasp `index`."""
+    place(physics, {name: self._bank[name][index] for name in ('qpos', 'qvel', 'ctrl')})
     physics.forward()
 
 

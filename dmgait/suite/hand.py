@@ -19,7 +19,7 @@ AXES = collections.OrderedDict(
     x=(1.0, 0.0, 0.0), y=(0.0, 1.0, 0.0), z=(0.0, 0.0, 1.0))
 INITIALIZERS = ('sgs', 'fixed')
 NOISE_KEYS = ('q', 'q_d', 'c', 't_n')
-_SGS_ONLY = ('bank_size', 'cache_dir', 'sector', 'takeovers')  # Options of the sampler alone.
+_SGS_ONLY = ('bank_size', 'cache_dir', 'sector')  # Options of the sampler alone.
 
 
 @dataclasses.dataclass(frozen=True)
@@ -48,10 +48,6 @@ class TaskOptions:
     bank_size: with sgs, how many grasps the bank holds.
     cache_dir: with sgs, where banks are kept.
     sector: with sgs, the width (rad) of each finger's sector of the annulus.
-    takeovers: with sgs, a bank file of the states a re-orientation hands this
-      axis's policy (`agents/reorient.py --record_takeovers`); a share of the
-      episodes starts from them.
-    takeover_fraction: with takeovers, that share, in [0, 1]; None for 0.5.
     targets: the reorient tasks' target orientations, one of
       `reorientation.TARGETS`; None for 'uniform'.
   """
@@ -69,8 +65,6 @@ class TaskOptions:
   bank_size: int = None
   cache_dir: str = None
   sector: float = None
-  takeovers: str = None
-  takeover_fraction: float = None
   targets: str = None
 
   @classmethod
@@ -113,10 +107,7 @@ class TaskOptions:
     sgs_only = [name for name in _SGS_ONLY if getattr(self, name) is not None]
     if self.init == 'fixed' and sgs_only:
       raise ValueError(f'{", ".join(sgs_only)}: not options for init=\'fixed\', which '
-                       'takes settle_time only (bank_size, cache_dir, sector and takeovers are '
-                       'SGS\'s).')
-    if self.takeover_fraction is not None and self.takeovers is None:
-      raise ValueError('takeover_fraction needs takeovers, the bank file of take-over states.')
+                       'takes settle_time only (bank_size, cache_dir and sector are SGS\'s).')
     if self.bank_size is not None and self.bank_size < 1:
       raise ValueError(f'bank_size must be at least 1, got {self.bank_size}.')
     if self.sector is not None and not self.sector > 0:
@@ -141,11 +132,7 @@ def _entities(shape, axis, options):
   obj = objects.Object(shape)
   given = {name: getattr(options, name) for name in ('settle_time',) + _SGS_ONLY
            if getattr(options, name) is not None}
-  if options.takeovers is not None:
-    if options.takeover_fraction is not None:
-      given['fraction'] = options.takeover_fraction
-    initializer = initializers.TakeOverStarts(hand, obj, axis, **given)
-  elif options.init == 'sgs':
+  if options.init == 'sgs':
     initializer = initializers.StableGraspSampler(hand, obj, axis, **given)
   else:
     initializer = initializers.FixedGrasp(hand, obj, axis, **given)
