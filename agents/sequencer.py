@@ -19,7 +19,9 @@ saves turning (`reorientation.plan`). A policy drops the object most often just
 after it takes over a grasp in motion, so a switch of axis waits, with the
 acting policy going on, until four fingertips hold (read from the hand's
 touch), for a second at most (docs/lab.md, "sequencing the sphere's
-policies").
+policies"); then, for its first 0.2 s, the new policy's action is blended
+with the old one's, from a fifth of it to four fifths, which drops the object
+less than a switch at once (docs/lab.md, "blended take-overs").
 """
 
 from acme import core
@@ -33,6 +35,8 @@ SENSING = ('object', 'hand')
 _FIRM_CONTACTS = 4
 # ...or this many control steps (1 s) have passed.
 _MAX_WAIT_STEPS = 20
+# For this many control steps after a take-over the action blends both policies'.
+BLEND_STEPS = 4
 # How far (rad) a plan may stop short of the target: within the task's tolerance.
 _PLAN_TOLERANCE = reorientation.TOLERANCE / 2
 # The axes the policies turn about, in the hand frame.
@@ -68,6 +72,7 @@ class Sequencer(core.Actor):
     self.turns = []  # The plan's turns still to make, the current one first.
     self.planned_turns = []  # The first plan, whole.
     self.axis = None  # The axis of the policy that acted last.
+    self._handed_over = None  # The axis before the last take-over, while they blend.
     self.waits = 0  # Steps in which a switch of axis waited for a firm grasp.
     self.turns_made = 0
 
@@ -96,6 +101,7 @@ class Sequencer(core.Actor):
     self.waits = 0
     self.turns_made = 0
     self._waited = 0
+    self._handed_over = None
 
   def select_action(self, observation):
     if not self.turns:  # Nothing left to turn (sensing 'hand'): hold the set-points.
@@ -108,8 +114,16 @@ class Sequencer(core.Actor):
       self.waits += 1
     else:
       self._waited = 0
+      if switching:
+        self._handed_over, self._blended = self.axis, 0
       self.axis = self.turns[0][0]
-    return self._policies[self.axis].select_action(observation)
+    action = self._policies[self.axis].select_action(observation)
+    if self._handed_over is not None and self._blended < BLEND_STEPS:
+      self._blended += 1
+      share = self._blended / (BLEND_STEPS + 1)  # The new policy's.
+      action = (share * action
+                + (1.0 - share) * self._policies[self._handed_over].select_action(observation))
+    return action
 
   def observe(self, action, next_timestep):
     del action  # Unused.

@@ -175,11 +175,11 @@ def test_reorient_without_the_x_policy_says_what_to_train(tmp_path):
 
 
 def test_a_switch_of_axis_waits_for_four_fingertips_for_a_second_at_most():
-  # (Switching, the sphere's policies drop it in two of seven such episodes;
-  # this seed's is one of the others, and waits both ways.)
+  # (Switching, the sphere's policies drop it in three of seeds 0-11; this
+  # seed's is one of the others, and waits both ways.)
   settings, config, saved = loading.load_run(SPHERE_Z)
   env = suite.load('hand', 'reorient_sphere', task_kwargs=loading.task_kwargs(
-      settings, random=3))
+      settings, random=5))
   keys = collection.observation_keys(env)
   actors = dict(z=loading.greedy_actor(config, saved, keys, 15),
                 x=loading.greedy_actor(*loading.load_run(SPHERE_X)[1:], keys, 15))
@@ -206,3 +206,36 @@ def test_a_switch_of_axis_waits_for_four_fingertips_for_a_second_at_most():
     sequencer.observe(action, timestep)
   assert switches == 3, 'the sphere was dropped'
   assert sequencer.waits > 0 and waits_ended == {'firm grasp', 'a second'}
+
+
+def test_a_take_over_blends_the_two_policies_actions_for_its_first_steps():
+  settings, config, saved = loading.load_run(SPHERE_Z)
+  env = suite.load('hand', 'reorient_sphere', task_kwargs=loading.task_kwargs(
+      settings, random=3))
+  keys = collection.observation_keys(env)
+  actors = dict(z=loading.greedy_actor(config, saved, keys, 15),
+                x=loading.greedy_actor(*loading.load_run(SPHERE_X)[1:], keys, 15))
+  sequencer = sequencer_module.Sequencer(actors, dict(z=1.0, x=1.5), 'hand')
+  timestep = env.reset()
+  sequencer.observe_first(timestep)
+  sequencer.turns = [['z', 0.2], ['x', 1.0]]
+  since_take_over = None
+  while since_take_over is None or since_take_over <= sequencer_module.BLEND_STEPS + 2:
+    before = sequencer.axis
+    action = sequencer.select_action(timestep.observation)
+    own = actors[sequencer.axis].select_action(timestep.observation)
+    if before == 'z' and sequencer.axis == 'x':
+      since_take_over = 0
+    if since_take_over is None:  # The z policy alone, before.
+      np.testing.assert_allclose(action, own)
+    else:
+      since_take_over += 1
+      share = min(since_take_over / (sequencer_module.BLEND_STEPS + 1), 1.0)
+      np.testing.assert_allclose(
+          action, share * own + (1 - share) * actors['z'].select_action(timestep.observation),
+          atol=1e-6)
+      # The blend leaves the x policy alone after BLEND_STEPS steps, and differs before.
+      assert (share == 1.0) == np.allclose(action, own, atol=1e-6)
+    timestep = env.step(action)
+    sequencer.observe(action, timestep)
+    assert not timestep.last()
