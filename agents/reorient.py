@@ -93,7 +93,8 @@ def episode(env, sequencer, video=None):
               predicted_seconds=sequencer.predicted_seconds,
               planned_turns=[list(t) for t in sequencer.planned_turns],
               turns_made=sequencer.turns_made,
-              switch_wait_steps=sequencer.waits, acting_seconds=acting,
+              switch_wait_steps=sequencer.waits, stalls=sequencer.stalls,
+              acting_seconds=acting,
               last_axis=sequencer.axis,
               seconds_since_take_over=float(env.physics.time()) - taken_over)
 

@@ -21,7 +21,10 @@ acting policy going on, until four fingertips hold (read from the hand's
 touch), for a second at most (docs/lab.md, "sequencing the sphere's
 policies"); then, for its first 0.2 s, the new policy's action is blended
 with the old one's, from a fifth of it to four fifths, which drops the object
-less than a switch at once (docs/lab.md, "blended take-overs").
+less than a switch at once (docs/lab.md, "blended take-overs"). With the
+object's pose it also sees a turn stall, the policy holding a grasp it cannot
+turn from, and has the other axis's policy turn 1 rad to regrasp before it
+plans again (docs/lab.md, "stalled turns, with blended take-overs").
 """
 
 from acme import core
@@ -35,6 +38,14 @@ SENSING = ('object', 'hand')
 _FIRM_CONTACTS = 4
 # ...or this many control steps (1 s) have passed.
 _MAX_WAIT_STEPS = 20
+# With the object's pose, a turn that gains less than this (rad) in this many
+# control steps (2 s) has stalled: the acting policy holds a grasp it cannot
+# turn from...
+_STALL_RAD = 0.2
+STALL_STEPS = 40
+# ...so the other axis's policy turns this far (rad), which regrasps, and the
+# plan is made again from there.
+NUDGE_RAD = 1.0
 # For this many control steps after a take-over the action blends both policies'.
 BLEND_STEPS = 4
 # How far (rad) a plan may stop short of the target: within the task's tolerance.
@@ -75,6 +86,7 @@ class Sequencer(core.Actor):
     self._handed_over = None  # The axis before the last take-over, while they blend.
     self.waits = 0  # Steps in which a switch of axis waited for a firm grasp.
     self.turns_made = 0
+    self.stalls = 0  # Stalled turns, each handed to the other axis for a regrasp.
 
   @property
   def predicted_seconds(self):
@@ -100,6 +112,8 @@ class Sequencer(core.Actor):
     self.axis = None
     self.waits = 0
     self.turns_made = 0
+    self.stalls = 0
+    self._progress = None
     self._waited = 0
     self._handed_over = None
 
@@ -136,6 +150,11 @@ class Sequencer(core.Actor):
       step = reorientation.rotation_vector(orientation @ self._orientation.T)
       if self._turned(float(step @ AXES[self.axis])):
         self._plan(orientation, self._target, replan=True)
+      elif self._stalled() and len(self._policies) > 1:
+        other = next(axis for axis in self._policies if axis != self.axis)
+        self.turns.insert(0, [other, NUDGE_RAD])
+        self._progress = None
+        self.stalls += 1
     elif not self.turns:  # Within the plan's tolerance, but not yet the task's success.
       self._plan(orientation, self._target, replan=True)
     self._orientation = orientation
@@ -147,7 +166,18 @@ class Sequencer(core.Actor):
       return False
     self.turns.pop(0)
     self.turns_made += 1
+    self._progress = None
     return True
+
+  def _stalled(self):
+    """Whether the turn in progress gained under _STALL_RAD in the last STALL_STEPS."""
+    steps, left = self._progress or (0, self.turns[0][1])
+    steps += 1
+    if steps < STALL_STEPS:
+      self._progress = steps, left
+      return False
+    self._progress = 0, self.turns[0][1]
+    return left - self.turns[0][1] < _STALL_RAD
 
   def update(self, wait=False):
     del wait  # The axis policies are fixed.

@@ -239,3 +239,39 @@ def test_a_take_over_blends_the_two_policies_actions_for_its_first_steps():
     timestep = env.step(action)
     sequencer.observe(action, timestep)
     assert not timestep.last()
+
+
+def test_a_stalled_turn_is_handed_to_the_other_axis_to_regrasp():
+  settings, config, saved = loading.load_run(SPHERE_Z)
+  env = suite.load('hand', 'reorient_sphere', task_kwargs=loading.task_kwargs(
+      settings, random=2))
+  keys = collection.observation_keys(env)
+  actors = dict(z=loading.greedy_actor(config, saved, keys, 15),
+                x=loading.greedy_actor(*loading.load_run(SPHERE_X)[1:], keys, 15))
+  sequencer = sequencer_module.Sequencer(actors, dict(z=1.0, x=1.5), 'object')
+  timestep = env.reset()
+  sequencer.observe_first(timestep)
+  sequencer.turns = [['z', 20.0]]
+
+  def step(frozen=None):
+    action = sequencer.select_action(timestep.observation)
+    after = env.step(action)
+    assert not after.last(), 'the sphere was dropped'
+    seen = after if frozen is None else after._replace(
+        observation=dict(after.observation, object_orientation=frozen))
+    sequencer.observe(action, seen)
+    return after
+
+  # Turning, the sphere's gait gains far more than the stall's 0.2 rad in 2 s.
+  for _ in range(2 * sequencer_module.STALL_STEPS):
+    timestep = step()
+  assert sequencer.stalls == 0 and [axis for axis, _ in sequencer.turns] == ['z']
+  assert sequencer.turns[0][1] < 20.0 - 2 * 0.2
+  # The camera sees it stop: 2 s later the x policy first turns 1 rad, to regrasp.
+  frozen = timestep.observation['object_orientation']
+  for _ in range(sequencer_module.STALL_STEPS):
+    assert sequencer.stalls == 0
+    timestep = step(frozen)
+  assert sequencer.stalls == 1
+  assert sequencer.turns[0] == ['x', sequencer_module.NUDGE_RAD]
+  assert sequencer.turns[1][0] == 'z'
