@@ -174,19 +174,25 @@ def test_reorient_without_the_x_policy_says_what_to_train(tmp_path):
   assert 'Traceback' not in result.stderr
 
 
-def test_a_switch_of_axis_waits_for_four_fingertips_for_a_second_at_most():
-  # (Switching, the sphere's policies drop it in three of seeds 0-11; this
-  # seed's is one of the others, and waits both ways.)
+def _both_sphere_policies(seed, sensing):
+  """reorient_sphere reset with `seed`, the sphere's z and x policies, and a sequencer of them."""
   settings, config, saved = loading.load_run(SPHERE_Z)
   env = suite.load('hand', 'reorient_sphere', task_kwargs=loading.task_kwargs(
-      settings, random=5))
+      settings, random=seed))
   keys = collection.observation_keys(env)
   actors = dict(z=loading.greedy_actor(config, saved, keys, 15),
                 x=loading.greedy_actor(*loading.load_run(SPHERE_X)[1:], keys, 15))
-  # Dead reckoning, so that the plan below is kept whatever the sphere does.
-  sequencer = sequencer_module.Sequencer(actors, dict(z=1.0, x=1.5), 'hand')
+  sequencer = sequencer_module.Sequencer(actors, dict(z=1.0, x=1.5), sensing)
   timestep = env.reset()
   sequencer.observe_first(timestep)
+  return env, actors, sequencer, timestep
+
+
+def test_a_switch_of_axis_waits_for_four_fingertips_for_a_second_at_most():
+  # (Switching, the sphere's policies drop it in three of seeds 0-11; this
+  # seed's is one of the others, and waits both ways.)
+  # Dead reckoning, so that the plan below is kept whatever the sphere does.
+  env, _, sequencer, timestep = _both_sphere_policies(5, 'hand')
   sequencer.turns = [['z', 0.5], ['x', 0.5], ['z', 0.5], ['x', 0.5]]
   waited, switches, waits_ended = 0, 0, set()
   while sequencer.turns_made < 4 and not timestep.last():
@@ -209,15 +215,7 @@ def test_a_switch_of_axis_waits_for_four_fingertips_for_a_second_at_most():
 
 
 def test_a_take_over_blends_the_two_policies_actions_for_its_first_steps():
-  settings, config, saved = loading.load_run(SPHERE_Z)
-  env = suite.load('hand', 'reorient_sphere', task_kwargs=loading.task_kwargs(
-      settings, random=3))
-  keys = collection.observation_keys(env)
-  actors = dict(z=loading.greedy_actor(config, saved, keys, 15),
-                x=loading.greedy_actor(*loading.load_run(SPHERE_X)[1:], keys, 15))
-  sequencer = sequencer_module.Sequencer(actors, dict(z=1.0, x=1.5), 'hand')
-  timestep = env.reset()
-  sequencer.observe_first(timestep)
+  env, actors, sequencer, timestep = _both_sphere_policies(3, 'hand')
   sequencer.turns = [['z', 0.2], ['x', 1.0]]
   since_take_over = None
   while since_take_over is None or since_take_over <= sequencer_module.BLEND_STEPS + 2:
@@ -242,15 +240,7 @@ def test_a_take_over_blends_the_two_policies_actions_for_its_first_steps():
 
 
 def test_a_stalled_turn_is_handed_to_the_other_axis_to_regrasp():
-  settings, config, saved = loading.load_run(SPHERE_Z)
-  env = suite.load('hand', 'reorient_sphere', task_kwargs=loading.task_kwargs(
-      settings, random=2))
-  keys = collection.observation_keys(env)
-  actors = dict(z=loading.greedy_actor(config, saved, keys, 15),
-                x=loading.greedy_actor(*loading.load_run(SPHERE_X)[1:], keys, 15))
-  sequencer = sequencer_module.Sequencer(actors, dict(z=1.0, x=1.5), 'object')
-  timestep = env.reset()
-  sequencer.observe_first(timestep)
+  env, _, sequencer, timestep = _both_sphere_policies(2, 'object')
   sequencer.turns = [['z', 20.0]]
 
   def step(frozen=None):
