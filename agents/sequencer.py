@@ -115,7 +115,7 @@ class Sequencer(core.Actor):
     self.stalls = 0
     self._progress = None
     self._waited = 0
-    self._handed_over = None
+    self._handed_over, self._blended = None, 0
 
   def select_action(self, observation):
     if not self.turns:  # Nothing left to turn (sensing 'hand'): hold the set-points.
