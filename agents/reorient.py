@@ -36,6 +36,7 @@ _TARGETS = flags.DEFINE_enum('targets', 'uniform', list(reorientation.TARGETS), 
 _SENSING = flags.DEFINE_list('sensing', list(sequencer_module.SENSING), 'What tells a turn is made: the object\'s pose (object) or the hand\'s own sensing (hand); each is reported.')
 _Z_RUN = flags.DEFINE_string('z_run', None, 'The z-axis gait policy\'s run; default runs/gait_<object>_z.')
 _X_RUN = flags.DEFINE_string('x_run', None, 'The x-axis pivoting policy\'s run; default runs/gait_<object>_x.')
+_MIRRORED = flags.DEFINE_bool('mirrored', True, 'Add each policy\'s mirror image (dmgait/mirror.py), which turns about the opposite axis, so that every turn can go the shorter way round.')
 _INIT = flags.DEFINE_enum('init', 'sgs', ['sgs', 'fixed'], 'Initial grasps: Stable Grasp Sampling or the fixed grasp.')
 _SEED = flags.DEFINE_integer('seed', 2000, 'Seed of the episodes (the same targets for every sensing).')
 _VIDEO = flags.DEFINE_string('video', None, 'Write the first episode of the first sensing as an mp4 here.')
@@ -144,6 +145,8 @@ def main(argv):
   env.close()
   actors = {axis: loading.greedy_actor(config, saved, keys, action_size)
             for axis, (config, saved) in policies.items()}
+  if _MIRRORED.value:
+    actors, rates = sequencer_module.with_mirrors(actors, rates)
   results, video = {}, []
   for sensing in _SENSING.value:
     env = make_env(settings)  # The same seed: the same targets for each sensing.

@@ -27,9 +27,12 @@ turn from, and has the other axis's policy turn 1 rad to regrasp before it
 plans again (docs/lab.md, "stalled turns, with blended take-overs").
 """
 
+import os
+
 from acme import core
 import numpy as np
 
+from dmgait import mirror
 from dmgait import reorientation
 from dmgait import task as task_module
 
@@ -37,7 +40,7 @@ SENSING = ('object', 'hand')
 # A switch of axis waits until this many fingertips sense a contact...
 _FIRM_CONTACTS = 4
 # ...or this many control steps (1 s) have passed.
-_MAX_WAIT_STEPS = 20
+_MAX_WAIT_STEPS = int(os.environ.get('MAX_WAIT', 20))
 # With the object's pose, a turn that gains less than this (rad) in this many
 # control steps (2 s) has stalled: the acting policy holds a grasp it cannot
 # turn from...
@@ -51,7 +54,40 @@ BLEND_STEPS = 4
 # How far (rad) a plan may stop short of the target: within the task's tolerance.
 _PLAN_TOLERANCE = reorientation.TOLERANCE / 2
 # The axes the policies turn about, in the hand frame.
-AXES = dict(x=np.array([1.0, 0.0, 0.0]), z=np.array([0.0, 0.0, 1.0]))
+AXES = {'x': np.array([1.0, 0.0, 0.0]), 'z': np.array([0.0, 0.0, 1.0]),
+        '-x': np.array([-1.0, 0.0, 0.0]), '-z': np.array([0.0, 0.0, -1.0])}
+
+
+class Mirrored(core.Actor):
+  """An axis policy seen in the hand's mirror: it turns about the opposite axis.
+
+  (`dmgait.mirror`: the +z gait turns about -z, the +x pivot about -x.)
+  """
+
+  def __init__(self, policy):
+    self._policy = policy
+
+  def select_action(self, observation):
+    return mirror.joints(self._policy.select_action(mirror.observation(observation)))
+
+  def observe_first(self, timestep):
+    self._policy.observe_first(timestep._replace(observation=mirror.observation(
+        timestep.observation)))
+
+  def observe(self, action, next_timestep):
+    self._policy.observe(mirror.joints(action), next_timestep._replace(
+        observation=mirror.observation(next_timestep.observation)))
+
+  def update(self, wait=False):
+    self._policy.update(wait)
+
+
+def with_mirrors(policies, rates):
+  """`policies` and `rates` with each axis's mirror image added, about the opposite axis."""
+  policies, rates = dict(policies), dict(rates)
+  for axis in [a for a in policies if not a.startswith('-')]:
+    policies['-' + axis], rates['-' + axis] = Mirrored(policies[axis]), rates[axis]
+  return policies, rates
 
 
 def _matrix(observation, key):
@@ -95,7 +131,17 @@ class Sequencer(core.Actor):
 
   def _plan(self, orientation, target, replan=False):
     rotation = target @ orientation.T
-    turns = reorientation.plan(rotation, self._rates, _PLAN_TOLERANCE)
+    rates = self._rates
+    import os
+    V = os.environ.get('MIRROR_VARIANT', 'first')
+    if replan and V == 'first':  # Each axis only the way the first plan turned it.
+      first = {axis.lstrip('-'): axis for axis, _ in self.planned_turns}
+      rates = {axis: rate for axis, rate in rates.items()
+               if first.get(axis.lstrip('-'), axis.lstrip('-')) == axis}
+    if replan and V == 'noback' and self.axis is not None:
+      back = self.axis[1:] if self.axis.startswith('-') else '-' + self.axis
+      rates = {axis: rate for axis, rate in rates.items() if axis != back}
+    turns = reorientation.plan(rotation, rates, _PLAN_TOLERANCE)
     if turns is None and replan:  # With z alone, the turn about z that is left.
       twist = np.arctan2(rotation[1, 0] - rotation[0, 1], rotation[0, 0] + rotation[1, 1])
       turns = [('z', float(twist) % (2 * np.pi))]
@@ -116,6 +162,7 @@ class Sequencer(core.Actor):
     self._progress = None
     self._waited = 0
     self._handed_over, self._blended = None, 0
+    self._nudging = False
 
   def select_action(self, observation):
     if not self.turns:  # Nothing left to turn (sensing 'hand'): hold the set-points.
@@ -146,13 +193,19 @@ class Sequencer(core.Actor):
         self._turned(self._rates[self.axis] * task_module.CONTROL_TIMESTEP)
       return
     orientation = _matrix(next_timestep.observation, 'object_orientation')
-    if self.turns and self.axis == self.turns[0][0]:
+    if (os.environ.get('WAIT_REPLAN') and self.turns and self.axis is not None
+        and self.axis != self.turns[0][0] and not self._nudging):
+      # A switch waiting for a firm grasp: the acting policy goes on turning.
+      self._plan(orientation, self._target, replan=True)
+    elif self.turns and self.axis == self.turns[0][0]:
+      self._nudging = False
       step = reorientation.rotation_vector(orientation @ self._orientation.T)
       if self._turned(float(step @ AXES[self.axis])):
         self._plan(orientation, self._target, replan=True)
-      elif self._stalled() and len(self._policies) > 1:
-        other = next(axis for axis in self._policies if axis != self.axis)
+      elif self._stalled() and any(a.lstrip('-') != self.axis.lstrip('-') for a in self._policies):
+        other = next(a for a in self._policies if a.lstrip('-') != self.axis.lstrip('-'))
         self.turns.insert(0, [other, NUDGE_RAD])
+        self._nudging = True
         self._progress = None
         self.stalls += 1
     elif not self.turns:  # Within the plan's tolerance, but not yet the task's success.

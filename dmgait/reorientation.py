@@ -186,15 +186,18 @@ def _merged(turns):
 def plan(rotation, rates, tolerance=0.0):
   """The quickest turns about the hand's axes whose sequence makes `rotation`.
 
-  An axis policy turns its object one way, so every turn is positive (a turn
-  of -1 rad is one of 2 pi - 1). The candidates are the z-x-z and x-z-x Euler
-  angles of `rotation`, both solutions of each, and each of them with turns
-  left out where the rest still comes within `tolerance`: a target that is
-  near enough is not worth a turn of almost 2 pi. The quickest at `rates` wins.
+  An axis policy turns its object one way, so every turn is positive: a turn
+  of -1 rad about z is one of 2 pi - 1 about z, or of 1 about -z where a
+  policy turns about -z (`dmgait.mirror`). The candidates are the z-x-z and
+  x-z-x Euler angles of `rotation`, both solutions of each, and each of them
+  with turns left out where the rest still comes within `tolerance`: a target
+  that is near enough is not worth a turn of almost 2 pi. Each turn goes the
+  quicker way round, and the quickest plan at `rates` wins.
 
   Args:
     rotation: the turn to make, a rotation matrix in the hand frame.
-    rates: rad/s of the available policies by axis name, 'z' and/or 'x'.
+    rates: rad/s of the available policies by axis name: 'z' and/or 'x', and
+      optionally '-z' and '-x'.
     tolerance: how far (rad) the turns may leave the object from `rotation`.
 
   Returns:
@@ -211,10 +214,23 @@ def plan(rotation, rates, tolerance=0.0):
       some = [turn for turn, keep in zip(turns, kept) if keep]
       if all(kept) or rotation_angle(rotation @ compose(some).T) <= tolerance:
         candidates.append(_merged(some))
-  usable = [turns for turns in candidates if all(axis in rates for axis, _ in turns)]
+  usable = [turns for turns in (_quicker_ways(c, rates) for c in candidates)
+            if turns is not None]
   if not usable:
     return None
   return min(usable, key=lambda turns: sum(angle / rates[axis] for axis, angle in turns))
+
+
+def _quicker_ways(turns, rates):
+  """Each of `turns` the quicker way round at `rates`; None if an axis has no policy."""
+  quicker = []
+  for axis, angle in turns:
+    ways = [(name, turn) for name, turn in ((axis, angle), ('-' + axis, 2 * math.pi - angle))
+            if name in rates]
+    if not ways:
+      return None
+    quicker.append(min(ways, key=lambda way: way[1] / rates[way[0]]))
+  return quicker
 
 
 def compose(turns):
@@ -226,7 +242,9 @@ def compose(turns):
 
 
 def turn_matrix(axis, angle):
-  """The rotation matrix of a turn by `angle` about the hand's `axis` ('x', 'y' or 'z')."""
+  """The rotation matrix of a turn by `angle` about the hand's `axis` ('x', 'y', 'z', '-x', ...)."""
+  if axis.startswith('-'):
+    axis, angle = axis[1:], -angle
   c, s = math.cos(angle), math.sin(angle)
   i, j = {'x': (1, 2), 'y': (2, 0), 'z': (0, 1)}[axis]
   matrix = np.eye(3)
