@@ -4,7 +4,8 @@
 
 Runs `agents/sequencer.py` on `reorient_<object>` with the trained policies
 `runs/gait_<object>_z` and `runs/gait_<object>_x` and their measured rates
-(median radians per 30 s in each run's `evaluation.json`). For each sensing
+(median radians per 30 s in each run's `evaluation.json`), and with
+`--mirrored` their mirror images, about -z and -x. For each sensing
 (the object's pose, or the hand's own) it prints the success rate within the
 task's 60 s, the time to success against the plan's time at those rates, the
 drops (and which policy was acting), and the final orientation error.
@@ -36,7 +37,7 @@ _TARGETS = flags.DEFINE_enum('targets', 'uniform', list(reorientation.TARGETS), 
 _SENSING = flags.DEFINE_list('sensing', list(sequencer_module.SENSING), 'What tells a turn is made: the object\'s pose (object) or the hand\'s own sensing (hand); each is reported.')
 _Z_RUN = flags.DEFINE_string('z_run', None, 'The z-axis gait policy\'s run; default runs/gait_<object>_z.')
 _X_RUN = flags.DEFINE_string('x_run', None, 'The x-axis pivoting policy\'s run; default runs/gait_<object>_x.')
-_MIRRORED = flags.DEFINE_bool('mirrored', True, 'Add each policy\'s mirror image (dmgait/mirror.py), which turns about the opposite axis, so that every turn can go the shorter way round.')
+_MIRRORED = flags.DEFINE_bool('mirrored', False, 'Also run each policy\'s mirror image (dmgait/mirror.py), which turns about the opposite axis, so that every turn can go the shorter way round.')
 _INIT = flags.DEFINE_enum('init', 'sgs', ['sgs', 'fixed'], 'Initial grasps: Stable Grasp Sampling or the fixed grasp.')
 _SEED = flags.DEFINE_integer('seed', 2000, 'Seed of the episodes (the same targets for every sensing).')
 _VIDEO = flags.DEFINE_string('video', None, 'Write the first episode of the first sensing as an mp4 here.')
@@ -100,7 +101,7 @@ def episode(env, sequencer, video=None):
               seconds_since_take_over=float(env.physics.time()) - taken_over)
 
 
-def report(episodes):
+def report(episodes, axes):
   successes = [e for e in episodes if e['success']]
   drops = [e for e in episodes if e['dropped']]
   return dict(
@@ -114,7 +115,7 @@ def report(episodes):
       drop_rate=len(drops) / len(episodes),
       # Which policy held the object when it fell, and for how long it had.
       drops_by_axis={axis: sum(e['last_axis'] == axis for e in drops)
-                     for axis in sequencer_module.AXES},
+                     for axis in axes},
       seconds_since_take_over_at_drop_median=(float(np.median(
           [e['seconds_since_take_over'] for e in drops])) if drops else None),
       final_error_rad_median=float(np.median([e['final_error_rad'] for e in episodes])))
@@ -154,7 +155,7 @@ def main(argv):
     episodes = [episode(env, sequencer, video if _VIDEO.value and i == 0 and not results
                         else None) for i in range(_EPISODES.value)]
     env.close()
-    results[sensing] = dict(report(episodes), episodes_detail=episodes)
+    results[sensing] = dict(report(episodes, rates), episodes_detail=episodes)
   if _VIDEO.value:
     import imageio  # pylint: disable=g-import-not-at-top
     imageio.mimwrite(_VIDEO.value, video, fps=round(1 / task_module.CONTROL_TIMESTEP))

@@ -25,9 +25,12 @@ less than a switch at once (docs/lab.md, "blended take-overs"). With the
 object's pose it also sees a turn stall, the policy holding a grasp it cannot
 turn from, and has the other axis's policy turn 1 rad to regrasp before it
 plans again (docs/lab.md, "stalled turns, with blended take-overs").
-"""
 
-import os
+Each policy turns one way. `with_mirrors` adds each one's mirror image
+(`dmgait.mirror`), which turns about the opposite axis with no training, so
+that every turn can go the shorter way round (docs/lab.md, "mirrored
+policies").
+"""
 
 from acme import core
 import numpy as np
@@ -40,7 +43,7 @@ SENSING = ('object', 'hand')
 # A switch of axis waits until this many fingertips sense a contact...
 _FIRM_CONTACTS = 4
 # ...or this many control steps (1 s) have passed.
-_MAX_WAIT_STEPS = int(os.environ.get('MAX_WAIT', 20))
+_MAX_WAIT_STEPS = 20
 # With the object's pose, a turn that gains less than this (rad) in this many
 # control steps (2 s) has stalled: the acting policy holds a grasp it cannot
 # turn from...
@@ -131,17 +134,7 @@ class Sequencer(core.Actor):
 
   def _plan(self, orientation, target, replan=False):
     rotation = target @ orientation.T
-    rates = self._rates
-    import os
-    V = os.environ.get('MIRROR_VARIANT', 'first')
-    if replan and V == 'first':  # Each axis only the way the first plan turned it.
-      first = {axis.lstrip('-'): axis for axis, _ in self.planned_turns}
-      rates = {axis: rate for axis, rate in rates.items()
-               if first.get(axis.lstrip('-'), axis.lstrip('-')) == axis}
-    if replan and V == 'noback' and self.axis is not None:
-      back = self.axis[1:] if self.axis.startswith('-') else '-' + self.axis
-      rates = {axis: rate for axis, rate in rates.items() if axis != back}
-    turns = reorientation.plan(rotation, rates, _PLAN_TOLERANCE)
+    turns = reorientation.plan(rotation, self._rates, _PLAN_TOLERANCE)
     if turns is None and replan:  # With z alone, the turn about z that is left.
       twist = np.arctan2(rotation[1, 0] - rotation[0, 1], rotation[0, 0] + rotation[1, 1])
       turns = [('z', float(twist) % (2 * np.pi))]
@@ -162,7 +155,6 @@ class Sequencer(core.Actor):
     self._progress = None
     self._waited = 0
     self._handed_over, self._blended = None, 0
-    self._nudging = False
 
   def select_action(self, observation):
     if not self.turns:  # Nothing left to turn (sensing 'hand'): hold the set-points.
@@ -193,24 +185,22 @@ class Sequencer(core.Actor):
         self._turned(self._rates[self.axis] * task_module.CONTROL_TIMESTEP)
       return
     orientation = _matrix(next_timestep.observation, 'object_orientation')
-    if (os.environ.get('WAIT_REPLAN') and self.turns and self.axis is not None
-        and self.axis != self.turns[0][0] and not self._nudging):
-      # A switch waiting for a firm grasp: the acting policy goes on turning.
-      self._plan(orientation, self._target, replan=True)
-    elif self.turns and self.axis == self.turns[0][0]:
-      self._nudging = False
+    if self.turns and self.axis == self.turns[0][0]:
       step = reorientation.rotation_vector(orientation @ self._orientation.T)
       if self._turned(float(step @ AXES[self.axis])):
         self._plan(orientation, self._target, replan=True)
-      elif self._stalled() and any(a.lstrip('-') != self.axis.lstrip('-') for a in self._policies):
-        other = next(a for a in self._policies if a.lstrip('-') != self.axis.lstrip('-'))
-        self.turns.insert(0, [other, NUDGE_RAD])
-        self._nudging = True
+      elif self._stalled() and self._other_axis():
+        self.turns.insert(0, [self._other_axis(), NUDGE_RAD])
         self._progress = None
         self.stalls += 1
     elif not self.turns:  # Within the plan's tolerance, but not yet the task's success.
       self._plan(orientation, self._target, replan=True)
     self._orientation = orientation
+
+  def _other_axis(self):
+    """A policy about the other axis than the acting one (either way round), or None."""
+    return next((axis for axis in self._policies
+                 if axis.lstrip('-') != self.axis.lstrip('-')), None)
 
   def _turned(self, angle):
     """Counts `angle` of the turn in progress; whether that made it."""

@@ -57,6 +57,21 @@ def test_a_plan_is_the_quickest_at_the_rates():
   assert reorientation.plan(rotation, dict(z=1.0)) is None
 
 
+def test_with_mirrored_policies_a_plan_goes_the_shorter_way_round():
+  assert reorientation.plan(reorientation.turn_matrix('z', -1.0), {'z': 1.0, '-z': 1.0}) == [
+      ('-z', pytest.approx(1.0))]
+  rates = {'z': 1.0, 'x': 1.5, '-z': 1.0, '-x': 1.5}
+  one_way = dict(z=1.0, x=1.5)
+  seconds = lambda turns, r: sum(angle / r[axis] for axis, angle in turns)
+  random_state = np.random.RandomState(2)
+  for _ in range(300):
+    rotation = reorientation.random_rotation(random_state)
+    turns = reorientation.plan(rotation, rates)
+    np.testing.assert_allclose(_product(turns), rotation, atol=3e-3)
+    assert all(0 < angle <= math.pi + 1e-9 for _, angle in turns)
+    assert seconds(turns, rates) <= seconds(reorientation.plan(rotation, one_way), one_way) + 1e-9
+
+
 def test_a_plan_may_stop_short_of_the_target_within_its_tolerance():
   rates = dict(z=1.0, x=1.5)
   random_state = np.random.RandomState(1)
@@ -74,7 +89,7 @@ def test_a_plan_may_stop_short_of_the_target_within_its_tolerance():
   assert reorientation.plan(reorientation.turn_matrix('z', -0.1), rates, tolerance=0.2) == []
 
 
-def _sphere_sequencer(sensing, rate=0.9):
+def _sphere_sequencer(sensing, rate=0.9, seed=2):
   """The shipped sphere policy as the z turn, from an SGS grasp it holds.
 
   (It drops about one start in ten within the first second; this test is of
@@ -82,7 +97,7 @@ def _sphere_sequencer(sensing, rate=0.9):
   """
   settings, config, saved = loading.load_run(SPHERE_Z)
   env = suite.load('hand', 'reorient_sphere', task_kwargs=loading.task_kwargs(
-      settings, targets='z', random=2))
+      settings, targets='z', random=seed))
   actor = loading.greedy_actor(config, saved, collection.observation_keys(env), 15)
   return env, sequencer_module.Sequencer(dict(z=actor), dict(z=rate), sensing)
 
@@ -162,7 +177,7 @@ def test_reorient_reports_each_sensing_on_turns_about_z():
       assert set(episode['acting_seconds']) <= {'z'} and episode['last_axis'] in (None, 'z')
       assert sum(episode['acting_seconds'].values()) <= episode['seconds'] + 1e-6
       assert 0.0 <= episode['seconds_since_take_over'] <= episode['seconds']
-    assert set(sensing['drops_by_axis']) == set(sequencer_module.AXES)
+    assert set(sensing['drops_by_axis']) == {'z'}
     assert sum(sensing['drops_by_axis'].values()) == sum(
         e['dropped'] for e in sensing['episodes_detail'])
 
@@ -265,3 +280,30 @@ def test_a_stalled_turn_is_handed_to_the_other_axis_to_regrasp():
   assert sequencer.stalls == 1
   assert sequencer.turns[0] == ['x', sequencer_module.NUDGE_RAD]
   assert sequencer.turns[1][0] == 'z'
+
+
+def test_a_mirrored_policy_makes_a_turn_about_minus_z():
+  # (The sphere's gait tilts it off z on some starts, which turns about z
+  # alone cannot undo; seed 1's start is not one of them.)
+  env, sequencer = _sphere_sequencer('object', seed=1)
+  z = sequencer._policies['z']  # pylint: disable=protected-access
+  policies, rates = sequencer_module.with_mirrors(dict(z=z), dict(z=0.9))
+  assert isinstance(policies['-z'], sequencer_module.Mirrored) and rates['-z'] == 0.9
+  sequencer = sequencer_module.Sequencer(policies, rates, 'object')
+  timestep = env.reset()
+  start = env.task.object_orientation(env.physics)
+  env.task.set_target(env.physics, reorientation.turn_matrix('z', -1.5) @ start)
+  timestep = timestep._replace(observation=dict(
+      timestep.observation, target_orientation=env.task.target.ravel()))
+  sequencer.observe_first(timestep)
+  assert [axis for axis, _ in sequencer.planned_turns] == ['-z']  # Not 4.8 rad about +z.
+  turned, before = 0.0, _quaternion(start)
+  while not timestep.last():
+    action = sequencer.select_action(timestep.observation)
+    timestep = env.step(action)
+    sequencer.observe(action, timestep)
+    after = _quaternion(env.task.object_orientation(env.physics))
+    turned += geometry.turn_about(np.array([0.0, 0.0, 1.0]), before, after)
+    before = after
+  assert env.task.succeeded, 'the sphere was dropped or the turn not made'
+  assert -1.5 - 0.4 < turned < -1.5 + 0.4
