@@ -189,18 +189,17 @@ class Sequencer(core.Actor):
       step = reorientation.rotation_vector(orientation @ self._orientation.T)
       if self._turned(float(step @ AXES[self.axis])):
         self._plan(orientation, self._target, replan=True)
-      elif self._stalled() and self._other_axis():
-        self.turns.insert(0, [self._other_axis(), NUDGE_RAD])
-        self._progress = None
-        self.stalls += 1
+      elif self._stalled():
+        # A policy about the other axis, either way round, regrasps.
+        other = next((axis for axis in self._policies
+                      if axis.lstrip('-') != self.axis.lstrip('-')), None)
+        if other is not None:
+          self.turns.insert(0, [other, NUDGE_RAD])
+          self._progress = None
+          self.stalls += 1
     elif not self.turns:  # Within the plan's tolerance, but not yet the task's success.
       self._plan(orientation, self._target, replan=True)
     self._orientation = orientation
-
-  def _other_axis(self):
-    """A policy about the other axis than the acting one (either way round), or None."""
-    return next((axis for axis in self._policies
-                 if axis.lstrip('-') != self.axis.lstrip('-')), None)
 
   def _turned(self, angle):
     """Counts `angle` of the turn in progress; whether that made it."""
