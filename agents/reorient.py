@@ -5,7 +5,8 @@
 Runs `agents/sequencer.py` on `reorient_<object>` with the trained policies
 `runs/gait_<object>_z` and `runs/gait_<object>_x` and their measured rates
 (median radians per 30 s in each run's `evaluation.json`), and with
-`--mirrored` their mirror images, about -z and -x. For each sensing
+`--mirrored` their mirror images, about -z and -x; with `--lift` an object
+that has sunk in the grasp is carried back up before each switch of axis. For each sensing
 (the object's pose, or the hand's own) it prints the success rate within the
 task's 60 s, the time to success against the plan's time at those rates, the
 drops (and which policy was acting), and the final orientation error.
@@ -38,6 +39,7 @@ _SENSING = flags.DEFINE_list('sensing', list(sequencer_module.SENSING), 'What te
 _Z_RUN = flags.DEFINE_string('z_run', None, 'The z-axis gait policy\'s run; default runs/gait_<object>_z.')
 _X_RUN = flags.DEFINE_string('x_run', None, 'The x-axis pivoting policy\'s run; default runs/gait_<object>_x.')
 _MIRRORED = flags.DEFINE_bool('mirrored', False, 'Also run each policy\'s mirror image (dmgait/mirror.py), which turns about the opposite axis, so that every turn can go the shorter way round.')
+_LIFT = flags.DEFINE_bool('lift', False, 'With the object\'s pose: before each switch of axis, first carry an object that has sunk in the grasp back up to the grasp centre\'s height (sequencer.Lift).')
 _INIT = flags.DEFINE_enum('init', 'sgs', ['sgs', 'fixed'], 'Initial grasps: Stable Grasp Sampling or the fixed grasp.')
 _SEED = flags.DEFINE_integer('seed', 2000, 'Seed of the episodes (the same targets for every sensing).')
 _VIDEO = flags.DEFINE_string('video', None, 'Write the first episode of the first sensing as an mp4 here.')
@@ -96,6 +98,7 @@ def episode(env, sequencer, video=None):
               planned_turns=[list(t) for t in sequencer.planned_turns],
               turns_made=sequencer.turns_made,
               switch_wait_steps=sequencer.waits, stalls=sequencer.stalls,
+              lift_steps=sequencer.lifts,
               acting_seconds=acting,
               last_axis=sequencer.axis,
               seconds_since_take_over=float(env.physics.time()) - taken_over)
@@ -151,7 +154,9 @@ def main(argv):
   results, video = {}, []
   for sensing in _SENSING.value:
     env = make_env(settings)  # The same seed: the same targets for each sensing.
-    sequencer = sequencer_module.Sequencer(actors, rates, sensing)
+    lift = (sequencer_module.Lift(env.physics, env.task.hand, env.task.action_scale)
+            if _LIFT.value and sensing == 'object' else None)
+    sequencer = sequencer_module.Sequencer(actors, rates, sensing, lift)
     episodes = [episode(env, sequencer, video if _VIDEO.value and i == 0 and not results
                         else None) for i in range(_EPISODES.value)]
     env.close()

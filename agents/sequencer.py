@@ -26,6 +26,12 @@ object's pose it also sees a turn stall, the policy holding a grasp it cannot
 turn from, and has the other axis's policy turn 1 rad to regrasp before it
 plans again (docs/lab.md, "stalled turns, with blended take-overs").
 
+Given a `Lift`, with the object's pose it sees an object that has sunk in the grasp,
+from which a take-over most often drops it: then, before the switch, every
+touching fingertip moves up and presses in (`Lift`), carrying the object back
+to the grasp centre's height, for a second at most (docs/lab.md, "lifting a
+sunk object before a take-over"; `agents/reorient.py --lift`).
+
 Each policy turns one way. `with_mirrors` adds each one's mirror image
 (`dmgait.mirror`), which turns about the opposite axis with no training, so
 that every turn can go the shorter way round (docs/lab.md, "mirrored
@@ -35,6 +41,8 @@ policies").
 from acme import core
 import numpy as np
 
+from dmgait import grasp
+from dmgait import inverse_kinematics
 from dmgait import mirror
 from dmgait import reorientation
 from dmgait import task as task_module
@@ -56,6 +64,11 @@ NUDGE_RAD = 1.0
 BLEND_STEPS = 4
 # How far (rad) a plan may stop short of the target: within the task's tolerance.
 _PLAN_TOLERANCE = reorientation.TOLERANCE / 2
+# Before a switch of axis, an object whose centre has sunk this far (m) below
+# the grasp centre is lifted back to the grasp centre's height, for this many
+# control steps (1 s) at most.
+SUNK = 0.005
+MAX_LIFT_STEPS = 20
 # The axes the policies turn about, in the hand frame.
 AXES = {'x': np.array([1.0, 0.0, 0.0]), 'z': np.array([0.0, 0.0, 1.0]),
         '-x': np.array([-1.0, 0.0, 0.0]), '-z': np.array([0.0, 0.0, -1.0])}
@@ -93,6 +106,32 @@ def with_mirrors(policies, rates):
   return policies, rates
 
 
+class Lift:
+  """Set-points that carry a held object up: each touching fingertip rises and presses in.
+
+  From what a camera and the hand give: the object's position, the joint
+  angles and which fingertips touch. Each control step moves every touching
+  fingertip's centre `rise` (m) up and `press` (m) towards the object's axis
+  through its centre, by one damped least-squares step of its finger's
+  kinematics; friction takes the object along.
+  """
+
+  def __init__(self, physics, hand, action_scale, rise=0.002, press=0.0005):
+    self._kinematics = inverse_kinematics.FingertipIK(physics, hand, damping=1e-6)
+    self._action_scale, self._rise, self._press = float(action_scale), rise, press
+
+  def action(self, observation):
+    q = np.asarray(observation['hand/joint_positions'], float)
+    touching = np.asarray(observation['hand/fingertip_contact_forces'], float) > 0
+    inward = np.asarray(observation['object_position'], float) - self._kinematics.fingertips(q)
+    inward[:, 2] = 0.0
+    inward /= np.maximum(np.linalg.norm(inward, axis=1, keepdims=True), 1e-9)
+    displacements = self._press * inward
+    displacements[:, 2] = self._rise
+    displacements[~touching] = 0.0
+    return np.clip(self._kinematics.displace(q, displacements) / self._action_scale, -1.0, 1.0)
+
+
 def _matrix(observation, key):
   return np.asarray(observation[key], float).reshape(3, 3)
 
@@ -100,16 +139,22 @@ def _matrix(observation, key):
 class Sequencer(core.Actor):
   """Runs axis policies, one turn after another, towards the task's target."""
 
-  def __init__(self, policies, rates, sensing='object'):
+  def __init__(self, policies, rates, sensing='object', lift=None):
     """Builds the sequencer.
 
     Args:
       policies: the axis policies, `core.Actor`s by axis name ('z', 'x').
       rates: each policy's measured turning rate (rad/s), by axis name.
       sensing: one of `SENSING`.
+      lift: a `Lift` to carry a sunk object back up before each switch of
+        axis; None switches as it finds the grasp. It reads the object's
+        position, so it needs sensing 'object'.
     """
     if sensing not in SENSING:
       raise ValueError(f'Unknown sensing {sensing!r}; allowed: {", ".join(SENSING)}.')
+    if lift is not None and sensing != 'object':
+      raise ValueError("a lift reads the object's position: it needs sensing 'object', "
+                       f'not {sensing!r}')
     if 'z' not in policies:
       raise ValueError('the sequencer needs the z-axis gait policy: episodes start from grasps '
                        'about z')
@@ -119,6 +164,7 @@ class Sequencer(core.Actor):
     self._policies = policies
     self._rates = rates
     self._sensing = sensing
+    self._lift = lift
     self.turns = []  # The plan's turns still to make, the current one first.
     self.planned_turns = []  # The first plan, whole.
     self.axis = None  # The axis of the policy that acted last.
@@ -126,6 +172,7 @@ class Sequencer(core.Actor):
     self.waits = 0  # Steps in which a switch of axis waited for a firm grasp.
     self.turns_made = 0
     self.stalls = 0  # Stalled turns, each handed to the other axis for a regrasp.
+    self.lifts = 0  # Steps that lifted a sunk object before a switch.
 
   @property
   def predicted_seconds(self):
@@ -152,8 +199,9 @@ class Sequencer(core.Actor):
     self.waits = 0
     self.turns_made = 0
     self.stalls = 0
+    self.lifts = 0
     self._progress = None
-    self._waited = 0
+    self._waited = self._lifted = 0
     self._handed_over, self._blended = None, 0
 
   def select_action(self, observation):
@@ -162,13 +210,15 @@ class Sequencer(core.Actor):
       return np.zeros(len(observation['hand/joint_setpoints']))
     contacts = int(np.count_nonzero(np.asarray(observation['hand/fingertip_contact_forces'])))
     switching = self.axis is not None and self.axis != self.turns[0][0]
+    if switching and self._lifting(observation):
+      return self._lift.action(observation)
     if switching and contacts < _FIRM_CONTACTS and self._waited < _MAX_WAIT_STEPS:
       self._waited += 1
       self.waits += 1
     else:
       self._waited = 0
       if switching:
-        self._handed_over, self._blended = self.axis, 0
+        self._handed_over, self._blended, self._lifted = self.axis, 0, 0
       self.axis = self.turns[0][0]
     action = self._policies[self.axis].select_action(observation)
     if self._handed_over is not None and self._blended < BLEND_STEPS:
@@ -177,6 +227,18 @@ class Sequencer(core.Actor):
       action = (share * action
                 + (1.0 - share) * self._policies[self._handed_over].select_action(observation))
     return action
+
+  def _lifting(self, observation):
+    """Whether this step of a pending switch lifts the object (counted once a switch)."""
+    if self._lift is None or self._lifted >= MAX_LIFT_STEPS:
+      return False
+    sunk = grasp.GRASP_CENTRE[2] - float(np.asarray(observation['object_position'])[2])
+    if sunk > (0.0 if self._lifted else SUNK):  # Once begun, up to the grasp centre.
+      self._lifted += 1
+      self.lifts += 1
+      return True
+    self._lifted = MAX_LIFT_STEPS  # Lifted, or never sunk: this switch goes on.
+    return False
 
   def observe(self, action, next_timestep):
     del action  # Unused.

@@ -35,19 +35,33 @@ class FingertipIK:
     """
     q = np.tile(_START_POSTURE, (len(self._site_ids), 1))
     q = np.clip(q, self._range[..., 0], self._range[..., 1])
-    data = self._data
     for _ in range(self._iterations):
-      data.qpos[self._qpos_index] = q
-      mujoco.mj_kinematics(self._model, data)
-      mujoco.mj_comPos(self._model, data)
-      errors = targets - data.site_xpos[self._site_ids]
+      errors = targets - self.fingertips(q)
       if np.abs(errors).max() < self._tolerance:
         break
-      for finger, site in enumerate(self._site_ids):
-        mujoco.mj_jacSite(self._model, data, self._jacobian, None, site)
-        jac = self._jacobian[:, self._dof_index[finger]]
-        step = jac.T @ np.linalg.solve(
-            jac @ jac.T + self._damping * np.eye(3), errors[finger])
-        q[finger] = np.clip(q[finger] + step, self._range[finger, :, 0],
-                            self._range[finger, :, 1])
+      for finger in range(len(self._site_ids)):
+        q[finger] = np.clip(q[finger] + self._step(finger, errors[finger]),
+                            self._range[finger, :, 0], self._range[finger, :, 1])
     return q.ravel()
+
+  def fingertips(self, q):
+    """(5, 3) world positions of the fingertip centres at joint angles `q` (15)."""
+    self._data.qpos[self._qpos_index] = np.reshape(q, self._qpos_index.shape)
+    mujoco.mj_kinematics(self._model, self._data)
+    mujoco.mj_comPos(self._model, self._data)
+    return self._data.site_xpos[self._site_ids].copy()
+
+  def displace(self, q, displacements):
+    """The 15 joint-angle changes that move each fingertip centre by `displacements` (5, 3).
+
+    To first order, from joint angles `q`: one damped least-squares step per finger.
+    """
+    self.fingertips(q)
+    return np.concatenate([self._step(finger, displacement)
+                           for finger, displacement in enumerate(displacements)])
+
+  def _step(self, finger, displacement):
+    """A finger's joint changes for a small fingertip displacement, at the data's kinematics."""
+    mujoco.mj_jacSite(self._model, self._data, self._jacobian, None, self._site_ids[finger])
+    jac = self._jacobian[:, self._dof_index[finger]]
+    return jac.T @ np.linalg.solve(jac @ jac.T + self._damping * np.eye(3), displacement)

@@ -54,6 +54,7 @@ _BY_KEY = {
     'hand/fingertip_contact_normals': fingertip_vectors,
     'object_orientation': orientation,
     'target_orientation': orientation,
+    'object_position': lambda value: np.asarray(value, float) * _VECTOR_SIGNS,
     'orientation_error': np.asarray,  # An angle: the mirror leaves it.
 }
 KEYS = tuple(_BY_KEY)

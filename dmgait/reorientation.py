@@ -31,8 +31,10 @@ TIME_LIMIT = 60.0
 TARGETS = ('uniform', 'far', 'z')
 FAR_ANGLE = math.pi / 2
 # What the task observes besides the hand: the goal, and the object's pose
-# (in the hand frame, 3x3 matrices flattened) as a camera would give it.
-GOAL_OBSERVABLES = ('target_orientation', 'orientation_error', 'object_orientation')
+# (in the hand frame: 3x3 matrices flattened, and the centre's position) as a
+# camera would give it.
+GOAL_OBSERVABLES = ('target_orientation', 'orientation_error', 'object_orientation',
+                    'object_position')
 
 
 def random_rotation(random_state):
@@ -85,6 +87,7 @@ class Reorient(task_module.Gait):
         lambda _: np.float64(self._error))
     self._task_observables['object_orientation'] = observable.Generic(
         lambda physics: self.object_orientation(physics).ravel())
+    self._task_observables['object_position'] = observable.Generic(self.object_position)
     for name in GOAL_OBSERVABLES:
       self._task_observables[name].enabled = True
 
@@ -110,6 +113,11 @@ class Reorient(task_module.Gait):
     """The object's orientation in the hand frame (a rotation matrix)."""
     palm = physics.bind(self._hand.palm_frame).xmat.reshape(3, 3)
     return palm.T @ physics.data.xmat[self._object.body_id].reshape(3, 3)
+
+  def object_position(self, physics):
+    """The object's centre in the hand frame (m)."""
+    palm = physics.bind(self._hand.palm_frame)
+    return palm.xmat.reshape(3, 3).T @ (physics.data.xpos[self._object.body_id] - palm.xpos)
 
   def orientation_error(self, physics):
     """The angle (rad) of the turn from the object's orientation to the target."""

@@ -5,6 +5,7 @@ import math
 import numpy as np
 import pytest
 
+from dmgait import grasp
 from dmgait import reorientation
 from dmgait import suite
 
@@ -52,6 +53,19 @@ def test_a_held_object_at_its_target_succeeds_and_ends_the_episode(make_env):
   timestep = env.step(np.zeros(15))
   assert env.task.succeeded
   assert timestep.last() and timestep.reward == 1.0 and timestep.discount == 0.0
+
+
+def test_the_object_position_is_where_its_centre_is_held(make_env):
+  env = make_env('reorient_cube', random=0)
+  timestep = env.reset()
+  held = timestep.observation['object_position']
+  assert np.linalg.norm(held - grasp.GRASP_CENTRE) < grasp.DROP_DISTANCE  # Within the fingers.
+  # The camera's position follows the object: moved 1 cm along the hand's y, it reads 1 cm.
+  address = env.task.object.qpos_address
+  env.physics.data.qpos[address + 1] += 0.01
+  env.physics.forward()
+  np.testing.assert_allclose(env.task.object_position(env.physics) - held, [0.0, 0.01, 0.0],
+                             atol=1e-9)
 
 
 def test_bad_targets_are_refused(make_env):

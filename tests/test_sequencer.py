@@ -14,6 +14,7 @@ from agents import sequencer as sequencer_module
 from agents.ppo import collection
 from agents.ppo import loading
 from dmgait import geometry
+from dmgait import grasp
 from dmgait import reorientation
 from dmgait import suite
 from dmgait import task as task_module
@@ -307,3 +308,57 @@ def test_a_mirrored_policy_makes_a_turn_about_minus_z():
     before = after
   assert env.task.succeeded, 'the sphere was dropped or the turn not made'
   assert -1.5 - 0.4 < turned < -1.5 + 0.4
+
+
+def test_a_lift_carries_a_held_cube_up():
+  env = suite.load('hand', 'reorient_cube', task_kwargs=dict(random=0))
+  timestep = env.reset()
+  lift = sequencer_module.Lift(env.physics, env.task.hand, env.task.action_scale)
+  start = timestep.observation['object_position'].copy()
+  touching = np.asarray(timestep.observation['hand/fingertip_contact_forces']) > 0
+  action = lift.action(timestep.observation).reshape(5, 3)
+  assert np.abs(action[touching]).max() > 0.1 and not action[~touching].any()
+  for _ in range(10):
+    timestep = env.step(lift.action(timestep.observation))
+    assert not timestep.last(), 'the cube was dropped'
+  rise = timestep.observation['object_position'] - start
+  # 2 mm a step commanded: the cube goes up with the fingertips, not sideways.
+  assert rise[2] > 0.008 and np.linalg.norm(rise[:2]) < rise[2]
+  assert env.task.grasp_state.held_by_fingertips
+
+
+def test_a_sunk_object_is_lifted_before_a_switch_of_axis():
+  settings, config, saved = loading.load_run(os.path.join(ROOT, 'runs', 'gait_cube_z'))
+  env = suite.load('hand', 'reorient_cube', task_kwargs=loading.task_kwargs(settings, random=0))
+  keys = collection.observation_keys(env)
+  actors = dict(z=loading.greedy_actor(config, saved, keys, 15), x=loading.greedy_actor(
+      *loading.load_run(os.path.join(ROOT, 'runs', 'gait_cube_x'))[1:], keys, 15))
+  lift = sequencer_module.Lift(env.physics, env.task.hand, env.task.action_scale)
+  with pytest.raises(ValueError, match="needs sensing 'object'"):
+    sequencer_module.Sequencer(actors, dict(z=1.0, x=1.0), 'hand', lift=lift)
+  sequencer = sequencer_module.Sequencer(actors, dict(z=1.0, x=1.0), 'object', lift=lift)
+  timestep = env.reset()
+  env.task.set_target(env.physics, reorientation.turn_matrix('x', 1.0)
+                      @ env.task.object_orientation(env.physics))
+  timestep = timestep._replace(observation=dict(
+      timestep.observation, target_orientation=env.task.target.ravel()))
+  sequencer.observe_first(timestep)
+  assert [axis for axis, _ in sequencer.turns] == ['x']
+  sequencer.axis = 'z'  # As if the z policy had made a turn before: a switch is due.
+  height = lambda: float(timestep.observation['object_position'][2])
+  start = height()
+  assert grasp.GRASP_CENTRE[2] - start > sequencer_module.SUNK  # This SGS grasp holds it low.
+  for _ in range(sequencer_module.MAX_LIFT_STEPS + 20):
+    lifts = sequencer.lifts
+    action = sequencer.select_action(timestep.observation)
+    if sequencer.axis == 'x':
+      break
+    if sequencer.lifts > lifts:  # Lifting, until the cube is back at the grasp centre.
+      assert height() < grasp.GRASP_CENTRE[2]
+      np.testing.assert_allclose(action, lift.action(timestep.observation))
+    timestep = env.step(action)
+    sequencer.observe(action, timestep)
+    assert not timestep.last(), 'the cube was dropped'
+  assert sequencer.axis == 'x' and 0 < sequencer.lifts <= sequencer_module.MAX_LIFT_STEPS
+  # The x policy took over a cube carried back up, not the sunk one.
+  assert height() > start + sequencer_module.SUNK

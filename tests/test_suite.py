@@ -46,7 +46,7 @@ class TestTask:
             'hand/fingertip_contact_positions', 'hand/fingertip_contact_forces',
             'hand/fingertip_contact_normals'}
     # The gaits observe the hand alone; a re-orientation also its goal.
-    goal = ({'orientation_error', 'target_orientation', 'object_orientation'}
+    goal = ({'orientation_error', 'target_orientation', 'object_orientation', 'object_position'}
             if task.startswith('reorient') else set())
     assert set(obs_spec) == hand | goal
     timesteps = _rollout(env, seed=1)
