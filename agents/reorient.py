@@ -6,8 +6,8 @@ Runs `agents/sequencer.py` on `reorient_<object>` with the trained policies
 `runs/gait_<object>_z` and `runs/gait_<object>_x` and their measured rates
 (median radians per 30 s in each run's `evaluation.json`), and with
 `--mirrored` their mirror images, about -z and -x; with `--lift` an object
-that has sunk in the grasp is carried back up before each switch of axis. For each sensing
-(the object's pose, or the hand's own) it prints the success rate within the
+that has sunk in the grasp is carried back up before each switch of axis.
+For each sensing (the object's pose, or the hand's own) it prints the success rate within the
 task's 60 s, the time to success against the plan's time at those rates, the
 drops (and which policy was acting), and the final orientation error.
 """

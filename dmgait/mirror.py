@@ -35,9 +35,14 @@ def fingertip_scalars(values):
   return np.asarray(values, float)[..., FINGERS]
 
 
+def vector(values):
+  """A vector in the hand frame (..., 3), such as the object's position."""
+  return np.asarray(values, float) * _VECTOR_SIGNS
+
+
 def fingertip_vectors(values):
   """Per-fingertip vectors in the hand frame (..., 5, 3), such as contact positions."""
-  return np.asarray(values, float)[..., FINGERS, :] * _VECTOR_SIGNS
+  return vector(np.asarray(values, float)[..., FINGERS, :])
 
 
 def orientation(flat_matrix):
@@ -54,7 +59,7 @@ _BY_KEY = {
     'hand/fingertip_contact_normals': fingertip_vectors,
     'object_orientation': orientation,
     'target_orientation': orientation,
-    'object_position': lambda value: np.asarray(value, float) * _VECTOR_SIGNS,
+    'object_position': vector,
     'orientation_error': np.asarray,  # An angle: the mirror leaves it.
 }
 KEYS = tuple(_BY_KEY)
