@@ -3,7 +3,8 @@
     python agents/reorient.py --object cube --episodes 50
 
 Runs `agents/sequencer.py` on `reorient_<object>` with the trained policies
-`runs/gait_<object>_z` and `runs/gait_<object>_x` and their measured rates
+`runs/gait_<object>_z` and `runs/gait_<object>_x` (for the sphere's z gait,
+`sequencer.default_run`'s other seed) and their measured rates
 (median radians per 30 s in each run's `evaluation.json`), and with
 `--mirrored` their mirror images, about -z and -x; with `--lift` an object
 that has sunk in the grasp is carried back up before each switch of axis.
@@ -36,7 +37,7 @@ _OBJECT = flags.DEFINE_enum('object', 'sphere', list(objects.SHAPES), 'The objec
 _EPISODES = flags.DEFINE_integer('episodes', 50, 'Episodes per sensing.')
 _TARGETS = flags.DEFINE_enum('targets', 'uniform', list(reorientation.TARGETS), 'Target orientations: uniform over rotations, at least 90 degrees away (far), or about z alone.')
 _SENSING = flags.DEFINE_list('sensing', list(sequencer_module.SENSING), 'What tells a turn is made: the object\'s pose (object) or the hand\'s own sensing (hand); each is reported.')
-_Z_RUN = flags.DEFINE_string('z_run', None, 'The z-axis gait policy\'s run; default runs/gait_<object>_z.')
+_Z_RUN = flags.DEFINE_string('z_run', None, 'The z-axis gait policy\'s run; default runs/gait_<object>_z (the sphere\'s: runs/gait_sphere_z_episodes5/seed_4, sequencer.default_run).')
 _X_RUN = flags.DEFINE_string('x_run', None, 'The x-axis pivoting policy\'s run; default runs/gait_<object>_x.')
 _MIRRORED = flags.DEFINE_bool('mirrored', False, 'Also run each policy\'s mirror image (dmgait/mirror.py), which turns about the opposite axis, so that every turn can go the shorter way round.')
 _LIFT = flags.DEFINE_bool('lift', False, 'With the object\'s pose: before each switch of axis, first carry an object that has sunk in the grasp back up to the grasp centre\'s height (sequencer.Lift).')
@@ -130,9 +131,9 @@ def main(argv):
   unknown = set(_SENSING.value) - set(sequencer_module.SENSING)
   if unknown or not _SENSING.value:
     cli.fail(f'--sensing takes {", ".join(sequencer_module.SENSING)}, got {_SENSING.value}')
-  runs = dict(z=_Z_RUN.value or f'runs/gait_{shape}_z')
+  runs = dict(z=_Z_RUN.value or sequencer_module.default_run(shape, 'z'))
   if _TARGETS.value != 'z':  # Turns off the z axis need the pivoting policy.
-    runs['x'] = _X_RUN.value or f'runs/gait_{shape}_x'
+    runs['x'] = _X_RUN.value or sequencer_module.default_run(shape, 'x')
   from dmgait import suite  # pylint: disable=g-import-not-at-top
   from agents.ppo import collection  # pylint: disable=g-import-not-at-top
 

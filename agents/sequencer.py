@@ -69,9 +69,20 @@ _PLAN_TOLERANCE = reorientation.TOLERANCE / 2
 # control steps (1 s) at most.
 SUNK = 0.005
 MAX_LIFT_STEPS = 20
+# The runs an object's re-orientation takes its axis policies from, where they are
+# not its shipped runs/gait_<object>_<axis>. The sphere's z gait is seed 4 of the
+# five seeds of the default settings (runs/gait_sphere_z_episodes5/): they gait
+# alike, but the grasps seed 4 hands over are the ones the x pivot holds best
+# (docs/lab.md, "choosing the sphere's gait by its hand-overs").
+_RUNS = {('sphere', 'z'): 'runs/gait_sphere_z_episodes5/seed_4'}
 # The axes the policies turn about, in the hand frame.
 AXES = {'x': np.array([1.0, 0.0, 0.0]), 'z': np.array([0.0, 0.0, 1.0]),
         '-x': np.array([-1.0, 0.0, 0.0]), '-z': np.array([0.0, 0.0, -1.0])}
+
+
+def default_run(shape, axis):
+  """The run whose policy turns `shape` about `axis` in a re-orientation."""
+  return _RUNS.get((shape, axis), f'runs/gait_{shape}_{axis}')
 
 
 class Mirrored(core.Actor):

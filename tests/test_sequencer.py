@@ -166,7 +166,8 @@ def test_reorient_reports_each_sensing_on_turns_about_z():
   assert result.returncode == 0, result.stderr[-3000:]
   report = json.loads(result.stdout.strip().splitlines()[-1])
   assert set(report['sensing']) == set(sequencer_module.SENSING)
-  evaluation = json.load(open(os.path.join(SPHERE_Z, 'evaluation.json')))
+  assert report['runs'] == dict(z=sequencer_module.default_run('sphere', 'z'))
+  evaluation = json.load(open(os.path.join(ROOT, report['runs']['z'], 'evaluation.json')))
   assert report['rates_rad_per_s']['z'] == pytest.approx(
       evaluation['rotation_rad_median'] / task_module.TIME_LIMIT)
   for sensing in report['sensing'].values():

@@ -5,7 +5,9 @@ Every run directory `runs/gait_<object>_<axis>[_fixed]` with an `evaluation.json
 a shipped run. Each is evaluated as shipped, from its own initial states (SGS, or the
 fixed grasp for a baseline), for one episode of a fixed seed. A policy gaits; a
 baseline, trained from one grasp, turns it as far as a twist goes for as long as
-its training episodes lasted (what it does after them it never learned)."""
+its training episodes lasted (what it does after them it never learned). The runs
+a re-orientation takes its policies from (`sequencer.default_run`) are there, and
+those that are not shipped runs gait like them."""
 
 import json
 import math
@@ -14,12 +16,16 @@ import re
 
 import pytest
 
+from agents import sequencer
+from dmgait import objects
 from tests import test_run_ppo
 
 RUNS = os.path.join(test_run_ppo.ROOT, 'runs')
 SHIPPED = sorted(name for name in os.listdir(RUNS)
                  if re.fullmatch(r'gait_[a-z]+_[xyz](_fixed)?', name)
                  and os.path.isfile(os.path.join(RUNS, name, 'evaluation.json')))
+REORIENTING = sorted({sequencer.default_run(shape, axis)
+                      for shape in objects.SHAPES for axis in ('z', 'x')})
 # By fingertips alone, more than an in-grasp motion can turn: a full turn about
 # z (gaiting), half a turn about x or y (pivoting); and the regrasps that make it.
 THRESHOLDS = dict(z=(2 * math.pi, 20), x=(math.pi, 5), y=(math.pi, 5))
@@ -33,6 +39,11 @@ def test_the_shipped_runs_are_found():
   assert {'gait_sphere_z', 'gait_sphere_z_fixed'} <= set(SHIPPED)
 
 
+def test_every_reorientation_run_is_there():
+  for run in REORIENTING:
+    assert os.path.isfile(os.path.join(test_run_ppo.ROOT, run, 'evaluation.json')), run
+
+
 def _evaluated(run_name, init):
   result = test_run_ppo.run('evaluate.py', '--run', os.path.join(RUNS, run_name),
                             '--init', init, '--episodes', '1', '--json',
@@ -41,9 +52,11 @@ def _evaluated(run_name, init):
   return json.loads(result.stdout.strip().splitlines()[-1])
 
 
-@pytest.mark.parametrize('run_name', [n for n in SHIPPED if not n.endswith('_fixed')])
+@pytest.mark.parametrize('run_name', sorted(
+    {n for n in SHIPPED if not n.endswith('_fixed')}
+    | {os.path.relpath(r, 'runs') for r in REORIENTING}))
 def test_shipped_policy_turns_its_object_by_regrasping(run_name):
-  axis = re.fullmatch(r'gait_[a-z]+_([xyz])', run_name).group(1)
+  axis = re.match(r'gait_[a-z]+_([xyz])', run_name).group(1)
   metrics = _evaluated(run_name, 'sgs')
   radians, regrasps = THRESHOLDS[axis]
   assert metrics['drop_rate'] == 0.0
