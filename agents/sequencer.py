@@ -3,8 +3,9 @@
 An Acme `core.Actor` for the `reorient_<object>` tasks. At the first step it
 plans the turn from the object's orientation to the target as turns about the
 hand's z and x axes (`reorientation.plan`), the quickest at the policies'
-measured rates, then runs the policy of each turn's axis until the turn is
-made. What tells it a turn is made is its `sensing`:
+measured rates, with a first turn not about z (the axis of the grasp it
+starts from) charged extra time; then it runs the policy of each turn's axis
+until the turn is made. What tells it a turn is made is its `sensing`:
 
 - 'object': the object's orientation, as a camera would give it (the task's
   `object_orientation` observable). Each step's turn about the axis is
@@ -62,6 +63,14 @@ STALL_STEPS = 40
 NUDGE_RAD = 1.0
 # For this many control steps after a take-over the action blends both policies'.
 BLEND_STEPS = 4
+# An episode's first plan starts with a turn about z unless that takes this
+# much longer (s): its grasp is one from SGS about z, which the z gait was
+# trained from and the x pivot was not; the pivot dropped 11 % of the sphere's
+# first turns from them, the gait 2 %, and the pivot holds the grasps the gait
+# hands over. 6 s had the whole effect on the design targets, and leaves a
+# single turn about x (up to 90 degrees) to the pivot (docs/lab.md, "the first
+# turn about z").
+FIRST_AXIS, FIRST_CHARGE = 'z', 6.0
 # How far (rad) a plan may stop short of the target: within the task's tolerance.
 _PLAN_TOLERANCE = reorientation.TOLERANCE / 2
 # Before a switch of axis, an object whose centre has sunk this far (m) below
@@ -192,7 +201,8 @@ class Sequencer(core.Actor):
 
   def _plan(self, orientation, target, replan=False):
     rotation = target @ orientation.T
-    turns = reorientation.plan(rotation, self._rates, _PLAN_TOLERANCE)
+    turns = reorientation.plan(rotation, self._rates, _PLAN_TOLERANCE, FIRST_AXIS,
+                               0.0 if replan else FIRST_CHARGE)
     if turns is None and replan:  # With z alone, the turn about z that is left.
       twist = np.arctan2(rotation[1, 0] - rotation[0, 1], rotation[0, 0] + rotation[1, 1])
       turns = [('z', float(twist) % (2 * np.pi))]

@@ -191,7 +191,7 @@ def _merged(turns):
   return [t for t in merged if _NEGLIGIBLE_TURN < t[1] < 2 * math.pi - _NEGLIGIBLE_TURN]
 
 
-def plan(rotation, rates, tolerance=0.0):
+def plan(rotation, rates, tolerance=0.0, first=None, charge=0.0):
   """The quickest turns about the hand's axes whose sequence makes `rotation`.
 
   An axis policy turns its object one way, so every turn is positive: a turn
@@ -207,6 +207,10 @@ def plan(rotation, rates, tolerance=0.0):
     rates: rad/s of the available policies by axis name: 'z' and/or 'x', and
       optionally '-z' and '-x'.
     tolerance: how far (rad) the turns may leave the object from `rotation`.
+    first: the axis ('z' or 'x', either way round) a plan should start about,
+      such as that of the grasp it starts from.
+    charge: the seconds a plan that starts about another axis than `first`
+      counts beyond its turns' time.
 
   Returns:
     [(axis name, radians)] in the order to make them (the first turn acts
@@ -226,7 +230,12 @@ def plan(rotation, rates, tolerance=0.0):
             if turns is not None]
   if not usable:
     return None
-  return min(usable, key=lambda turns: sum(angle / rates[axis] for axis, angle in turns))
+
+  def seconds(turns):
+    elsewhere = bool(turns) and turns[0][0].lstrip('-') != first
+    return sum(angle / rates[axis] for axis, angle in turns) + charge * elsewhere
+
+  return min(usable, key=seconds)
 
 
 def _quicker_ways(turns, rates):

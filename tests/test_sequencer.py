@@ -90,6 +90,36 @@ def test_a_plan_may_stop_short_of_the_target_within_its_tolerance():
   assert reorientation.plan(reorientation.turn_matrix('z', -0.1), rates, tolerance=0.2) == []
 
 
+def test_a_plan_starting_off_the_grasps_axis_is_charged_its_extra_seconds():
+  rates = {'z': 1.0, 'x': 1.5}
+  seconds = lambda turns: sum(angle / rates[axis] for axis, angle in turns)
+  random_state = np.random.RandomState(3)
+  off_z = 0
+  for _ in range(300):
+    rotation = reorientation.random_rotation(random_state)
+    quickest = reorientation.plan(rotation, rates, 0.2)
+    about_z = reorientation.plan(rotation, rates, 0.2, 'z', 100.0)
+    charged = reorientation.plan(rotation, rates, 0.2, 'z', 3.0)
+    # Charged enough, every plan starts about z; any plan still makes the rotation.
+    assert about_z[0][0] == 'z'
+    for turns in (about_z, charged):
+      assert reorientation.rotation_angle(rotation @ _product(turns).T) <= 0.2 + 1e-9
+    # A plan starting about x is kept only where starting about z takes 3 s longer.
+    if charged[0][0] == 'x':
+      assert charged == quickest and seconds(about_z) > seconds(quickest) + 3.0 - 1e-9
+    else:
+      assert seconds(charged) <= seconds(quickest) + 3.0 + 1e-9
+    off_z += quickest[0][0] == 'x' and charged[0][0] == 'z'
+  assert off_z > 30  # The charge changes many plans...
+  # ...but no charge, or none big enough, leaves a plan as it was.
+  quarter_x = reorientation.turn_matrix('x', math.pi / 2)
+  assert reorientation.plan(quarter_x, rates, 0.2, 'z', 0.0) == [('x', pytest.approx(math.pi / 2))]
+  assert reorientation.plan(quarter_x, rates, 0.2, 'z', 6.0) == [('x', pytest.approx(math.pi / 2))]
+  # Mirrored policies start about z either way round.
+  mirrored = dict(rates, **{'-z': 1.0, '-x': 1.5})
+  assert reorientation.plan(quarter_x, mirrored, 0.2, 'z', 100.0)[0][0] in ('z', '-z')
+
+
 def _sphere_sequencer(sensing, rate=0.9, seed=2):
   """The shipped sphere policy as the z turn, from an SGS grasp it holds.
 
@@ -203,6 +233,28 @@ def _both_sphere_policies(seed, sensing):
   timestep = env.reset()
   sequencer.observe_first(timestep)
   return env, actors, sequencer, timestep
+
+
+def test_only_the_first_plan_is_charged_for_starting_off_the_grasps_axis():
+  env, _, sequencer, timestep = _both_sphere_policies(5, 'object')
+  rates, tolerance = dict(z=1.0, x=1.5), reorientation.TOLERANCE / 2
+  random_state = np.random.RandomState(0)
+  rotation = reorientation.random_rotation(random_state)
+  while reorientation.plan(rotation, rates, tolerance)[0][0] != 'x' or reorientation.plan(
+      rotation, rates, tolerance, 'z', sequencer_module.FIRST_CHARGE)[0][0] != 'z':
+    rotation = reorientation.random_rotation(random_state)
+  start = env.task.object_orientation(env.physics)
+  env.task.set_target(env.physics, rotation @ start)
+  sequencer.observe_first(timestep._replace(observation=dict(
+      timestep.observation, target_orientation=env.task.target.ravel())))
+  assert sequencer_module.FIRST_AXIS == 'z'
+  assert sequencer.planned_turns[0][0] == 'z'  # From the SGS grasp about z: about z first.
+  # Replanning mid-episode, from the same orientation: the quickest, about x first.
+  sequencer._plan(start, env.task.target, replan=True)  # pylint: disable=protected-access
+  quickest = reorientation.plan(rotation, rates, tolerance)
+  assert [axis for axis, _ in sequencer.turns] == [axis for axis, _ in quickest]
+  assert [angle for _, angle in sequencer.turns] == pytest.approx([a for _, a in quickest])
+  assert sequencer.turns[0][0] == 'x'
 
 
 def test_a_switch_of_axis_waits_for_four_fingertips_for_a_second_at_most():
