@@ -11,12 +11,16 @@ once as the bare MuJoCo calls it makes (`environment.step_physics`: the
 physics steps and the forward pass that reads the sensors at their end) on a
 copy of the data taken just before it, with the set-points the step applied.
 Their ratio is the cost of everything the environment adds in Python (action
-handling, touch, reward, observations). The same is measured for composer's
+handling, touch, reward, observations). The copy's calls run with MuJoCo's
+code and data hot from the step just made, so dmgait's environment is also
+timed against its MuJoCo calls where env.step makes them ("in place"), which
+the Python between them leaves colder. The same is measured for composer's
 stock `Environment` against its `mj_step` calls, one per physics step, and
 the time of a reset from the bank. The speed-up of the default over the
 reference includes everything, the forward pass too.
 """
 
+import contextlib
 import time
 
 from absl import app
@@ -32,8 +36,29 @@ from dmgait import task as task_module
 _BLOCK = 50  # Steps per block of the median ratio.
 
 
-def time_steps(env, steps, seed):
-  """Returns per-step seconds in env.step and in the same raw MuJoCo calls."""
+@contextlib.contextmanager
+def physics_timed_in_place(seconds):
+  """Adds to `seconds[0]` the time of every `environment.step_physics` call env.step makes."""
+  step_physics = environment_module.step_physics
+
+  def timed(*args):
+    start = time.perf_counter()
+    step_physics(*args)
+    seconds[0] += time.perf_counter() - start
+
+  environment_module.step_physics = timed
+  try:
+    yield
+  finally:
+    environment_module.step_physics = step_physics
+
+
+def time_steps(env, steps, seed, in_place=None):
+  """Returns per-step seconds in env.step and in the same raw MuJoCo calls.
+
+  `in_place`: an array of `steps` to fill with the seconds each env.step spent
+  in its own MuJoCo calls (dmgait's `Environment` only).
+  """
   rng = np.random.RandomState(seed)
   spec = env.action_spec()
   substeps = round(env.control_timestep() / env.physics.timestep())
@@ -48,9 +73,13 @@ def time_steps(env, steps, seed):
     mujoco.mj_copyData(scratch, model, data)
     stages_current = getattr(env, 'physics_stages_current', None)
     action = rng.uniform(spec.minimum, spec.maximum, spec.shape)
-    start = time.perf_counter()
-    timestep = env.step(action)
-    env_seconds[i] = time.perf_counter() - start
+    physics_seconds = [0.0]
+    with physics_timed_in_place(physics_seconds):
+      start = time.perf_counter()
+      timestep = env.step(action)
+      env_seconds[i] = time.perf_counter() - start
+    if in_place is not None:
+      in_place[i] = physics_seconds[0]
     scratch.ctrl[:] = data.ctrl
     start = time.perf_counter()
     if stages_current is None:  # composer's stock Environment.
@@ -94,7 +123,9 @@ def main(argv):
   for round_ in range(flags.FLAGS.rounds):
     for name, environment in (('dmgait Environment', env), ('composer.Environment', stock),
                               ('reference', slow)):
-      env_s, raw_s = time_steps(environment, flags.FLAGS.steps, flags.FLAGS.seed + round_)
+      in_place = np.zeros(flags.FLAGS.steps) if environment is env else None
+      env_s, raw_s = time_steps(environment, flags.FLAGS.steps, flags.FLAGS.seed + round_,
+                                in_place)
       total, median = ratios(env_s, raw_s)
       substeps = round(environment.control_timestep() / environment.physics.timestep())
       rates.setdefault(name, []).append(flags.FLAGS.steps / env_s.sum())
@@ -102,6 +133,10 @@ def main(argv):
             f'env.step / raw MuJoCo = {total:.3f} (median of {_BLOCK}-step blocks '
             f'{median:.3f})   (raw: {flags.FLAGS.steps * substeps / raw_s.sum():.0f} '
             f'physics steps/s)')
+      if in_place is not None:
+        total, median = ratios(env_s, in_place)
+        print(f'  {"":21s} {"":20s}   env.step / its MuJoCo calls in place = {total:.3f} '
+              f'(median of {_BLOCK}-step blocks {median:.3f})')
   speedups = [a / b for a, b in zip(rates['dmgait Environment'], rates['reference'])]
   print(f'  default / reference control steps/s: {np.median(speedups):.2f} '
         f'(median of rounds: {", ".join(f"{x:.2f}" for x in speedups)})')

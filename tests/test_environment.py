@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from dmgait import benchmark
+from dmgait import environment
 from dmgait import task as task_module
 
 SUBSTEPS = round(task_module.CONTROL_TIMESTEP / task_module.PHYSICS.timestep)
@@ -82,5 +83,16 @@ def test_the_benchmark_command_runs_and_its_median_ignores_a_burst():
       env=dict(os.environ, PYTHONWARNINGS='ignore'))
   assert result.returncode == 0, result.stderr[-2000:]
   assert result.stdout.count('env.step / raw MuJoCo') == 3 * 2  # Three environments a round.
+  assert result.stdout.count('env.step / its MuJoCo calls in place') == 2  # dmgait's, each round.
   assert 'reference timestep=0.002: 25 physics steps of 2 ms' in result.stdout
   assert 'default / reference control steps/s' in result.stdout
+
+
+def test_the_benchmark_times_the_physics_where_env_step_calls_it(make_env):
+  env = make_env('gait_sphere_z')
+  step_physics = environment.step_physics
+  in_place = np.zeros(20)
+  env_seconds, raw_seconds = benchmark.time_steps(env, 20, 0, in_place)
+  assert np.all(in_place > 0) and np.all(in_place < env_seconds)
+  assert np.all(raw_seconds > 0)
+  assert environment.step_physics is step_physics  # Put back as it was.
