@@ -13,15 +13,20 @@ class PPOConfig:
   Attributes:
     unroll_length: control steps each worker collects per iteration, from a
       fresh reset (an episode cut short by the budget is bootstrapped).
-    num_epochs: passes over an iteration's batch.
+    num_epochs: passes over an iteration's batch. With the default task
+      settings 8 and 6 passes also find the gait with 5 seeds of 5, and 6
+      keep the learner under 15 % of the loop's time, but 6 click later
+      (median 2.54 M steps against 1.82 M), costing more time than they save
+      (docs/results.md, "Six passes").
     num_minibatches: minibatches per pass; the batch is workers * unroll_length.
       10 passes of 8 minibatches take 80 Adam steps of 512 samples per
       4,096-step batch; with 4 of 4 (16 steps) PPO moved too little per sample
       to find the regrasp in 5 M steps. With the 64-64 networks these ten
       passes of 8 found the gait with 2 seeds of 3, as often as the 256-256
       networks with ten passes of 32 (2 of 4), at a sixth of the update's
-      cost; fewer passes (2 of 64, 5 of 16, 8 of 8) did not find it
-      (docs/lab.md, "The 10-pass update").
+      cost; fewer passes (2 of 64, 5 of 16, 8 of 8) did not find it then,
+      at 2 ms steps and 30 s training episodes (docs/lab.md, "The 10-pass
+      update").
     policy_lag: updates by which the workers' policy trails the learner's. 0:
       the workers collect with the latest parameters, then idle while the
       learner updates. 1: they collect the next batch during the update, with
