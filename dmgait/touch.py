@@ -61,55 +61,66 @@ class FingertipTouch:
       raise ValueError('Fingertip contact and centre sensors must be adjacent and alike.')
     self._readings = slice(start, end + 3 * self._num_tips)
     self._slots = dim // _SLOT
-    # The palm is welded to the world, so the hand frame is fixed: cache it.
-    self._frame_pos = physics.data.site_xpos[frame_site_id].tolist()
-    self._frame_rot = physics.data.site_xmat[frame_site_id].tolist()
+    self._first_slots = [i * dim for i in range(self._num_tips)]
+    self._centres = dim * self._num_tips
+    # The palm is welded to the world, so the hand frame is fixed: cache it,
+    # or none where it is the world's (as in dmgait's arena).
+    position = physics.data.site_xpos[frame_site_id].tolist()
+    rotation = physics.data.site_xmat[frame_site_id].tolist()
+    self._frame = (None if position == [0.0] * 3 and rotation == [1.0, 0, 0, 0, 1.0, 0, 0, 0, 1.0]
+                   else (position, rotation))
 
   def update(self, physics, random_state):
     """Reads the current contacts into `positions`, `forces` and `normals`."""
     readings = physics.data.ptr.sensordata[self._readings].tolist()
     tips, slots = self._num_tips, self._slots
-    ox, oy, oz = self._frame_pos
-    r00, r01, r02, r10, r11, r12, r20, r21, r22 = self._frame_rot
     position_noise = (random_state.normal(0.0, self._position_noise, 3 * tips).tolist()
                       if self._position_noise else None)
     force_noise = (random_state.normal(0.0, self._force_noise, tips).tolist()
                    if self._force_noise else None)
-    positions, forces, normals = [0.0] * (3 * tips), [0.0] * tips, [0.0] * (3 * tips)
-    for i in range(tips):
-      first = i * slots * _SLOT
+    # Positions, then forces, then normals: one array, viewed three ways.
+    values = [0.0] * (7 * tips)
+    for i, first in enumerate(self._first_slots):
       if not readings[first]:
         continue  # Touches nothing: zeros.
-      force = weight = x = y = z = 0.0
-      for slot in range(first, first + slots * _SLOT, _SLOT):
-        if not readings[slot]:
-          break  # Slots fill in order.
-        normal_force = readings[slot + 1]
-        # The tiny weight makes the mean plain while the forces are still zero.
-        w = normal_force + 1e-12
-        force += normal_force
-        weight += w
-        x += w * readings[slot + 4]
-        y += w * readings[slot + 5]
-        z += w * readings[slot + 6]
-      # Force-weighted mean in the world, then into the hand frame.
-      x, y, z = x / weight - ox, y / weight - oy, z / weight - oz
-      cx = x * r00 + y * r10 + z * r20
-      cy = x * r01 + y * r11 + z * r21
-      cz = x * r02 + y * r12 + z * r22
+      if slots == 1 or not readings[first + _SLOT]:  # One contact, the usual case.
+        force = readings[first + 1]
+        w = force + 1e-12  # As in the mean below, so that both give the same bits.
+        x = w * readings[first + 4] / w
+        y = w * readings[first + 5] / w
+        z = w * readings[first + 6] / w
+      else:
+        force = weight = x = y = z = 0.0
+        for slot in range(first, first + slots * _SLOT, _SLOT):
+          if not readings[slot]:
+            break  # Slots fill in order.
+          normal_force = readings[slot + 1]
+          # The tiny weight makes the mean plain while the forces are still zero.
+          w = normal_force + 1e-12
+          force += normal_force
+          weight += w
+          x += w * readings[slot + 4]
+          y += w * readings[slot + 5]
+          z += w * readings[slot + 6]
+        x, y, z = x / weight, y / weight, z / weight
+      if self._frame:  # Force-weighted mean in the world, then into the hand frame.
+        (ox, oy, oz), (r00, r01, r02, r10, r11, r12, r20, r21, r22) = self._frame
+        x, y, z = x - ox, y - oy, z - oz
+        x, y, z = (x * r00 + y * r10 + z * r20, x * r01 + y * r11 + z * r21,
+                   x * r02 + y * r12 + z * r22)
       if position_noise:
-        cx += position_noise[3 * i]
-        cy += position_noise[3 * i + 1]
-        cz += position_noise[3 * i + 2]
+        x += position_noise[3 * i]
+        y += position_noise[3 * i + 1]
+        z += position_noise[3 * i + 2]
       if force_noise:
         force = max(0.0, force * (1.0 + force_noise[i]))
-      centre = tips * slots * _SLOT + 3 * i
-      nx, ny, nz = (cx - readings[centre], cy - readings[centre + 1],
-                    cz - readings[centre + 2])
+      centre = self._centres + 3 * i
+      nx, ny, nz = x - readings[centre], y - readings[centre + 1], z - readings[centre + 2]
       length = max(math.sqrt(nx * nx + ny * ny + nz * nz), 1e-12)
-      positions[3 * i:3 * i + 3] = cx, cy, cz
-      forces[i] = force
-      normals[3 * i:3 * i + 3] = nx / length, ny / length, nz / length
-    self.positions = np.array(positions).reshape(tips, 3)
-    self.forces = np.array(forces)
-    self.normals = np.array(normals).reshape(tips, 3)
+      values[3 * i:3 * i + 3] = x, y, z
+      values[3 * tips + i] = force
+      values[4 * tips + 3 * i:4 * tips + 3 * i + 3] = nx / length, ny / length, nz / length
+    values = np.array(values)
+    self.positions = values[:3 * tips].reshape(tips, 3)
+    self.forces = values[3 * tips:4 * tips]
+    self.normals = values[4 * tips:].reshape(tips, 3)

@@ -1,9 +1,11 @@
 """Touch by its meaning: press an object onto one fingertip and read force, position, normal."""
 
+from dm_control import mjcf
 import mujoco
 import numpy as np
 import pytest
 
+from dmgait import environment
 from dmgait import probes
 
 
@@ -112,3 +114,24 @@ def test_several_contacts_are_summed_and_force_weighted(make_env):
                                    forces @ np.array(positions) / forces.sum(), atol=1e-9)
       checked += 1
   assert checked >= 5
+
+
+def test_readings_are_in_the_hand_frame_wherever_the_hand_is(make_env):
+  # The hand is a composable entity: attach it elsewhere, turned, and press.
+  task = make_env('gait_cube_z', init='fixed').task
+  frame = mjcf.get_attachment_frame(task.hand.mjcf_model)
+  frame.pos = (0.05, -0.1, 0.3)
+  frame.quat = (np.cos(0.3), np.sin(0.3), 0.0, 0.0)  # 0.6 rad about x.
+  env = environment.Environment(task, random_state=0)
+  env.reset()
+  tip, radius = probes.press(env, 1, (0.0, 0.3, 1.0), 1.0)
+  palm = env.physics.bind(task.hand.mjcf_model.find('site', 'palm_frame'))
+  rotation = palm.xmat.reshape(3, 3)
+  assert not np.allclose(rotation, np.eye(3))
+  direction = np.array([0.0, 0.3, 1.0]) / np.linalg.norm([0.0, 0.3, 1.0])
+  touch = task.hand.touch
+  expected_contact = rotation.T @ (tip.xpos + radius * direction - palm.xpos)
+  np.testing.assert_allclose(touch.positions[1], expected_contact, atol=1e-3)
+  assert touch.normals[1] @ (rotation.T @ direction) > np.cos(0.15)
+  assert touch.forces[1] == pytest.approx(1.0, rel=0.03)
+  env.close()
