@@ -17,9 +17,12 @@ timed against its MuJoCo calls where env.step makes them ("in place"), which
 the Python between them leaves colder. The same is measured for composer's
 stock `Environment` against its `mj_step` calls, one per physics step, and
 the time of a reset from the bank. The speed-up of the default over the
-reference includes everything, the forward pass too.
+reference includes everything, the forward pass too. Last, env.step's Python
+in place, piece by piece: the task's action, the grasp state and reward, the
+hand's touch readings, the observations, and the rest (composer's step).
 """
 
+import collections
 import contextlib
 import time
 
@@ -37,20 +40,43 @@ _BLOCK = 50  # Steps per block of the median ratio.
 
 
 @contextlib.contextmanager
-def physics_timed_in_place(seconds):
-  """Adds to `seconds[0]` the time of every `environment.step_physics` call env.step makes."""
-  step_physics = environment_module.step_physics
+def timed_calls(owner, name, seconds, key):
+  """Adds to `seconds[key]` the time of every call of `owner.name` (patched while open)."""
+  method, own = getattr(owner, name), vars(owner).get(name)
 
   def timed(*args):
     start = time.perf_counter()
-    step_physics(*args)
-    seconds[0] += time.perf_counter() - start
+    result = method(*args)
+    seconds[key] += time.perf_counter() - start
+    return result
 
-  environment_module.step_physics = timed
+  setattr(owner, name, timed)
   try:
     yield
   finally:
-    environment_module.step_physics = step_physics
+    if own is None:  # An instance's method: its class's again.
+      delattr(owner, name)
+    else:
+      setattr(owner, name, own)
+
+
+def python_in_place(env, steps, seed):
+  """Microseconds per env.step of dmgait's `Environment` outside MuJoCo, piece by piece."""
+  task = env.task
+  pieces = {'action (task.before_step)': (task, 'before_step'),
+            'grasp state, reward (task.after_step)': (task, 'after_step'),
+            'touch (hand.after_step)': (task.hand.touch, 'update'),
+            # Composer makes a new updater at every reset: patch its class.
+            'observations': (environment_module._Updater, 'get_observation')}
+  seconds = collections.defaultdict(float)
+  with contextlib.ExitStack() as stack:
+    for name, (owner, method) in pieces.items():
+      stack.enter_context(timed_calls(owner, method, seconds, name))
+    in_place = np.zeros(steps)
+    env_seconds, _ = time_steps(env, steps, seed, in_place)
+  timed = {name: seconds[name] for name in pieces}
+  timed['rest (composer\'s step)'] = env_seconds.sum() - in_place.sum() - sum(timed.values())
+  return {name: value / steps * 1e6 for name, value in timed.items()}
 
 
 def time_steps(env, steps, seed, in_place=None):
@@ -73,13 +99,13 @@ def time_steps(env, steps, seed, in_place=None):
     mujoco.mj_copyData(scratch, model, data)
     stages_current = getattr(env, 'physics_stages_current', None)
     action = rng.uniform(spec.minimum, spec.maximum, spec.shape)
-    physics_seconds = [0.0]
-    with physics_timed_in_place(physics_seconds):
+    physics_seconds = collections.defaultdict(float)
+    with timed_calls(environment_module, 'step_physics', physics_seconds, 'physics'):
       start = time.perf_counter()
       timestep = env.step(action)
       env_seconds[i] = time.perf_counter() - start
     if in_place is not None:
-      in_place[i] = physics_seconds[0]
+      in_place[i] = physics_seconds['physics']
     scratch.ctrl[:] = data.ctrl
     start = time.perf_counter()
     if stages_current is None:  # composer's stock Environment.
@@ -140,6 +166,9 @@ def main(argv):
   speedups = [a / b for a, b in zip(rates['dmgait Environment'], rates['reference'])]
   print(f'  default / reference control steps/s: {np.median(speedups):.2f} '
         f'(median of rounds: {", ".join(f"{x:.2f}" for x in speedups)})')
+  pieces = python_in_place(env, flags.FLAGS.steps, flags.FLAGS.seed)
+  print(f'  env.step\'s Python in place, per step: {sum(pieces.values()):.1f} us = '
+        + ', '.join(f'{name} {us:.1f}' for name, us in pieces.items()))
   start = time.perf_counter()
   for _ in range(flags.FLAGS.resets):
     env.reset()

@@ -84,6 +84,7 @@ def test_the_benchmark_command_runs_and_its_median_ignores_a_burst():
   assert result.returncode == 0, result.stderr[-2000:]
   assert result.stdout.count('env.step / raw MuJoCo') == 3 * 2  # Three environments a round.
   assert result.stdout.count('env.step / its MuJoCo calls in place') == 2  # dmgait's, each round.
+  assert "env.step's Python in place, per step" in result.stdout
   assert 'reference timestep=0.002: 25 physics steps of 2 ms' in result.stdout
   assert 'default / reference control steps/s' in result.stdout
 
@@ -96,3 +97,16 @@ def test_the_benchmark_times_the_physics_where_env_step_calls_it(make_env):
   assert np.all(in_place > 0) and np.all(in_place < env_seconds)
   assert np.all(raw_seconds > 0)
   assert environment.step_physics is step_physics  # Put back as it was.
+
+
+def test_the_benchmark_times_each_python_piece_of_a_step_and_puts_them_back(make_env):
+  env = make_env('gait_sphere_z')
+  task, updater_get = env.task, environment._Updater.get_observation
+  pieces = benchmark.python_in_place(env, 30, 0)
+  assert set(pieces) == {'action (task.before_step)', 'grasp state, reward (task.after_step)',
+                         'touch (hand.after_step)', 'observations', "rest (composer's step)"}
+  assert all(us > 0 for us in pieces.values()), pieces
+  # Patched while timed, then the task's own methods again.
+  assert 'before_step' not in vars(task) and 'after_step' not in vars(task)
+  assert 'update' not in vars(task.hand.touch)
+  assert environment._Updater.get_observation is updater_get
