@@ -139,7 +139,7 @@ class Gait(composer.Task):
                observations=tuple(OBSERVATION_COMPONENTS),
                action_scale=ACTION_SCALE, perturbation_force=0.0,
                perturbation_rate=10.0, drop_penalty=0.0, log_observables=False,
-               physics=None, off_axis_cost=0.0):
+               physics=None):
     """Builds the task; `dmgait.suite.hand.TaskOptions` checks the options.
 
     Args:
@@ -167,7 +167,6 @@ class Gait(composer.Task):
     self._initializer = initializer
     self._action_scale = float(action_scale)
     self._drop_penalty = float(drop_penalty)
-    self._off_axis_cost = float(off_axis_cost)
     self._perturbation_force = float(perturbation_force)
     self._perturbation_period = 1.0 / float(perturbation_rate)
 
@@ -299,8 +298,6 @@ class Gait(composer.Task):
     held = (state.num_contacts >= 3 and self._axis_angle <= PHI_MAX
             and not state.other_hand_contact)
     self._reward = min(R_MAX, self._spin) if held else min(0.0, self._spin)
-    if self._off_axis_cost:  # Prototype: the speed of the turn off the axis costs.
-      self._reward -= self._off_axis_cost * math.sqrt(max(0.0, speed * speed - self._spin ** 2))
     if state.dropped:
       self._reward -= self._drop_penalty
 

@@ -33,7 +33,7 @@ def task_kwargs(settings, init=None, **overrides):
 def training_task_kwargs(settings, **overrides):
   """The task options of a run's training episodes: its evaluation's, and its disturbances."""
   return task_kwargs(settings, perturbation_force=settings.get('perturbation_force', 0.0),
-                     off_axis_cost=settings.get('off_axis_cost', 0.0), **overrides)
+                     **overrides)
 
 
 # What shapes a run's networks and their inputs: a run can start from another's

@@ -57,7 +57,6 @@ class TaskOptions:
   perturbation_force: float = 0.0
   perturbation_rate: float = 10.0
   drop_penalty: float = 0.0
-  off_axis_cost: float = 0.0
   action_scale: float = task_module.ACTION_SCALE
   log_observables: bool = False
   random: object = None
@@ -145,7 +144,6 @@ def _task_arguments(options):
   return dict(observations=options.observations, action_scale=options.action_scale,
               perturbation_force=options.perturbation_force,
               perturbation_rate=options.perturbation_rate, drop_penalty=options.drop_penalty,
-              off_axis_cost=options.off_axis_cost,
               log_observables=options.log_observables, physics=options.physics)
 
 
