@@ -7,14 +7,21 @@ for a few iterations after one warm-up iteration (JIT compilation, grasp banks)
 and reports environment steps per second of wall time. The learner's share is
 the time the loop spends outside waiting for the workers, the learner's update
 above all, over the whole iteration; with --policy_lag 1 the workers collect
-during the update, and the share is what of it they did not hide. A shared
+during the update, so that share overlaps their collecting. A shared
 machine's speed drifts between measurements a minute apart, so each of the
 --rounds measures 1 worker and then 2, and the report gives medians over the
 rounds (for the ratios, the median of each round's ratio).
+
+    taskset -c 1 python agents/benchmark_throughput.py --update_only --hidden_sizes 16,16
+
+times the learner's jitted update alone on a batch of the loop's shape, no
+workers: its wall and CPU time per update (under `taskset`, one core's
+work), to see what in the update costs what.
 """
 
 import os
 import pathlib
+import resource
 import statistics
 import sys
 import time
@@ -37,6 +44,7 @@ _TASK = flags.DEFINE_string('task', 'gait_sphere_z', 'Task to collect on.')
 _ITERATIONS = flags.DEFINE_integer('iterations', 5, 'Timed iterations per setting.')
 _ROUNDS = flags.DEFINE_integer('rounds', 3, 'Times to measure 1 worker and then 2; the report gives the medians.', lower_bound=1)
 _TWO_NODES = flags.DEFINE_bool('two_nodes', False, 'Also time 2 workers on a Ray cluster of two one-CPU nodes on 127.0.0.1, in each round, against one node with both CPUs.')
+_UPDATE_ONLY = flags.DEFINE_bool('update_only', False, 'Time only the learner\'s jitted update (wall and CPU seconds per update), on a batch of the loop\'s shape, without workers.')
 # PPO's flags, as in run_ppo.py: the update's cost grows with its passes and widths.
 config_module.define_flags(finger_shared=None)
 
@@ -65,6 +73,35 @@ def measure(num_workers, config, sizes):
               update=learn / _ITERATIONS.value)
 
 
+def measure_update(config, sizes, num_workers):
+  """Median wall and CPU seconds of the jitted update of one batch, over the --rounds."""
+  from agents.ppo import learning  # pylint: disable=g-import-not-at-top
+  import jax  # pylint: disable=g-import-not-at-top
+  import numpy as np  # pylint: disable=g-import-not-at-top
+  learner = learning.PPOLearner(
+      builder_module.PPOBuilder(config, sizes, _TASK.value, _TASK_KWARGS, 0,
+                                num_workers).make_networks(),
+      config, sizes.observation, 0, iter(()), policy_input_size=sizes.policy)
+  size = num_workers * config.unroll_length
+  rng = np.random.RandomState(0)
+  batch = dict(observation=rng.standard_normal((size, sizes.observation)),
+               action=0.1 * rng.standard_normal((size, sizes.action)),
+               log_prob=rng.standard_normal(size), advantage=rng.standard_normal(size),
+               target=rng.standard_normal(size))
+  batch = {k: v.astype(np.float32) for k, v in batch.items()}
+  state = jax.block_until_ready(learner._update(learner._state, batch)[0])  # Compiles.
+  wall, cpu = [], []
+  for _ in range(_ROUNDS.value):
+    start, used = time.perf_counter(), resource.getrusage(resource.RUSAGE_SELF)
+    for _ in range(_ITERATIONS.value):
+      state = jax.block_until_ready(learner._update(state, batch)[0])
+    now = resource.getrusage(resource.RUSAGE_SELF)
+    wall.append((time.perf_counter() - start) / _ITERATIONS.value)
+    cpu.append((now.ru_utime + now.ru_stime - used.ru_utime - used.ru_stime)
+               / _ITERATIONS.value)
+  return statistics.median(wall), statistics.median(cpu)
+
+
 def main(argv):
   del argv  # Unused.
   try:
@@ -77,6 +114,15 @@ def main(argv):
     cli.fail(e)
   sizes = builder_module.environment_sizes(probe, config)
   probe.close()
+  if _UPDATE_ONLY.value:
+    wall, cpu = measure_update(config, sizes, num_workers=2)
+    print(f'update of {2 * config.unroll_length} samples (2 workers\' segments), '
+          f'{"finger-shared policy" if config.finger_shared else "one MLP"}, '
+          f'{"-".join(map(str, config.hidden_sizes))} wide, {config.num_epochs} passes of '
+          f'{config.num_minibatches} minibatches, on {len(os.sched_getaffinity(0))} CPUs: '
+          f'{wall * 1e3:.1f} ms wall, {cpu * 1e3:.1f} ms CPU (median of {_ROUNDS.value} rounds '
+          f'of {_ITERATIONS.value})')
+    return
   rounds = []
   for _ in range(_ROUNDS.value):
     cluster.start(None, os.cpu_count())

@@ -180,6 +180,19 @@ def test_bad_input_gives_one_line_errors(tmp_path):
                   'already holds a run')
 
 
+def test_the_throughput_benchmark_times_the_update_alone():
+  result = run('benchmark_throughput.py', '--update_only', '--iterations', '1', '--rounds', '2',
+               '--unroll_length', '128', '--num_epochs', '2', '--num_minibatches', '2',
+               '--hidden_sizes', '32,32')
+  assert result.returncode == 0, result.stderr[-3000:]
+  match = re.search(r"update of 256 samples \(2 workers' segments\), finger-shared policy, "
+                    r'32-32 wide, 2 passes of 2 minibatches, on \d+ CPUs: ([\d.]+) ms wall, '
+                    r'([\d.]+) ms CPU', result.stdout)
+  assert match, result.stdout
+  assert float(match.group(1)) > 0 and float(match.group(2)) > 0
+  assert 'env steps/s' not in result.stdout  # No workers.
+
+
 @pytest.mark.parametrize('policy_lag,task,rounds,two_nodes', [(0, 'gait_sphere_z', 2, False),
                                                              (1, 'gait_cylinder_x', 1, True)])
 def test_the_throughput_benchmark_reports_both_settings_and_their_ratio(policy_lag, task, rounds,
