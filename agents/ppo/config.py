@@ -14,10 +14,11 @@ class PPOConfig:
     unroll_length: control steps each worker collects per iteration, from a
       fresh reset (an episode cut short by the budget is bootstrapped).
     num_epochs: passes over an iteration's batch. With the default task
-      settings 8 and 6 passes also find the gait with 5 seeds of 5, and 6
-      keep the learner under 15 % of the loop's time, but 6 click later
-      (median 2.54 M steps against 1.82 M), costing more time than they save
-      (docs/results.md, "Six passes").
+      settings 8 passes also find the gait with 5 seeds of 5, and 6 with 10
+      of 10 as 10 do, clicking as early (median 2.05 M steps against 1.84 M,
+      p = 0.79) with the learner under 15 % of the loop's time where 10 take
+      about 20 % (docs/results.md, "Six passes"). 10 stay the default until
+      the runs built on the shipped ten-pass run are made again at 6.
     num_minibatches: minibatches per pass; the batch is workers * unroll_length.
       10 passes of 8 minibatches take 80 Adam steps of 512 samples per
       4,096-step batch; with 4 of 4 (16 steps) PPO moved too little per sample
