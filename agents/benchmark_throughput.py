@@ -115,8 +115,9 @@ def main(argv):
   sizes = builder_module.environment_sizes(probe, config)
   probe.close()
   if _UPDATE_ONLY.value:
-    wall, cpu = measure_update(config, sizes, num_workers=2)
-    print(f'update of {2 * config.unroll_length} samples (2 workers\' segments), '
+    workers = 2
+    wall, cpu = measure_update(config, sizes, workers)
+    print(f'update of {workers * config.unroll_length} samples ({workers} workers\' segments), '
           f'{"finger-shared policy" if config.finger_shared else "one MLP"}, '
           f'{"-".join(map(str, config.hidden_sizes))} wide, {config.num_epochs} passes of '
           f'{config.num_minibatches} minibatches, on {len(os.sched_getaffinity(0))} CPUs: '
