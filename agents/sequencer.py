@@ -51,8 +51,6 @@ from dmgait import task as task_module
 SENSING = ('object', 'hand')
 # A switch of axis waits until this many fingertips sense a contact...
 _FIRM_CONTACTS = 4
-# ...and the new policy's critic expects at least this return...
-READY_VALUE = None
 # ...or this many control steps (1 s) have passed.
 _MAX_WAIT_STEPS = 20
 # With the object's pose, a turn that gains less than this (rad) in this many
@@ -107,9 +105,6 @@ class Mirrored(core.Actor):
 
   def select_action(self, observation):
     return mirror.joints(self._policy.select_action(mirror.observation(observation)))
-
-  def value(self, observation):
-    return self._policy.value(mirror.observation(observation))
 
   def observe_first(self, timestep):
     self._policy.observe_first(timestep._replace(observation=mirror.observation(
@@ -238,9 +233,7 @@ class Sequencer(core.Actor):
     switching = self.axis is not None and self.axis != self.turns[0][0]
     if switching and self._lifting(observation):
       return self._lift.action(observation)
-    if switching and self._waited < _MAX_WAIT_STEPS and (
-        contacts < _FIRM_CONTACTS or (READY_VALUE is not None and self._policies[
-            self.turns[0][0]].value(observation) < READY_VALUE)):
+    if switching and contacts < _FIRM_CONTACTS and self._waited < _MAX_WAIT_STEPS:
       self._waited += 1
       self.waits += 1
     else:

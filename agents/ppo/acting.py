@@ -121,21 +121,13 @@ class PPOActor(core.Actor):
     reward = float(next_timestep.reward)
     ended = next_timestep.last()
     if ended and next_timestep.discount > 0:  # Cut short: bootstrap.
-      reward += (self._config.discount * float(next_timestep.discount)
-                 * self.value(next_timestep.observation))
+      value = self._policy.value(self._normalized(next_timestep.observation))
+      if self._return_statistics is not None:  # The value head is normalised.
+        value = value * float(self._return_statistics.std[0]) + float(
+            self._return_statistics.mean[0])
+      reward += self._config.discount * float(next_timestep.discount) * value
     self.segment['reward'].append(reward)
     self.segment['end'].append(ended)
-
-  def value(self, observation):
-    """The critic's estimate of the discounted return from `observation`."""
-    if self._deterministic and self._config.privileged_value:
-      raise ValueError('this critic reads the privileged observations, which an actor '
-                       'acting alone does not normalise')
-    value = self._policy.value(self._normalized(observation))
-    if self._return_statistics is not None:  # The value head is normalised.
-      value = value * float(self._return_statistics.std[0]) + float(
-          self._return_statistics.mean[0])
-    return value
 
   def update(self, wait=False):
     del wait  # Variables are always fetched synchronously.
