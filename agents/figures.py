@@ -145,7 +145,7 @@ def fig6(runs, out):
           rows = run_logs.read(path)
           settings = json.loads((path.parent / 'config.json').read_text())
           source = settings.get('init_from')
-          started_from = source and pathlib.PurePath(source['run']).name
+          started_from = source and _below(runs, source['run'])
           offset = steps_before(settings, runs)
           numbers[name] = summary(rows, episode_seconds(settings), offset)
           numbers[name].update(
@@ -177,6 +177,14 @@ def fig6(runs, out):
     cli.fail(f'no axis-policy runs in {runs}: expected runs/gait_<object>_<z|x>[_fixed]/metrics.csv')
   _save(figure, numbers, out, 'fig6')
   return numbers
+
+
+def _below(runs, run):
+  """`run` (a path from the directory that holds `runs`) as a path within `runs`."""
+  path = pathlib.PurePath(run)
+  if path.parts[:1] == (pathlib.PurePath(runs).name,):
+    return str(path.relative_to(path.parts[0]))
+  return path.name
 
 
 def steps_before(settings, runs):

@@ -93,7 +93,16 @@ def test_fig6_plots_each_run_and_finds_its_click(tmp_path):
   assert result.returncode == 0, result.stderr[-2000:]
   chained = json.loads((tmp_path / 'figures' / 'fig6.json').read_text())['gait_cube_z']
   assert chained['steps_to_click'] == shipped['steps_to_click'] + 3 * 10**6
-  shutil.rmtree(runs / 'gait_icosahedron_z')
+  # A source one level down is named by its path within the runs.
+  (runs / 'old').mkdir()
+  shutil.move(runs / 'gait_icosahedron_z', runs / 'old' / 'gait_icosahedron_z')
+  (runs / 'gait_cube_z' / 'config.json').write_text(json.dumps(dict(
+      settings, task='gait_cube_z', init_from=dict(
+          run='runs/old/gait_icosahedron_z', task='gait_icosahedron_z', env_steps=2 * 10**6))))
+  result = _figures('fig6', '--runs', str(runs), '--out', str(tmp_path / 'figures'))
+  assert result.returncode == 0, result.stderr[-2000:]
+  assert "from old/gait_icosahedron_z's" in result.stdout
+  shutil.rmtree(runs / 'old')
   result = _figures('fig6', '--runs', str(runs), '--out', str(tmp_path / 'figures'))
   assert result.returncode == 2
   assert 'gait_icosahedron_z, which a run started from, is not a run' in result.stderr

@@ -20,8 +20,9 @@ from dmgait import suite
 from dmgait import task as task_module
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-SPHERE_Z = os.path.join(ROOT, 'runs', 'gait_sphere_z')
-SPHERE_X = os.path.join(ROOT, 'runs', 'gait_sphere_x')
+# The sphere's policies that its re-orientation runs.
+SPHERE_Z = os.path.join(ROOT, sequencer_module.default_run('sphere', 'z'))
+SPHERE_X = os.path.join(ROOT, sequencer_module.default_run('sphere', 'x'))
 
 
 def _product(turns):
@@ -121,7 +122,7 @@ def test_a_plan_starting_off_the_grasps_axis_is_charged_its_extra_seconds():
 
 
 def _sphere_sequencer(sensing, rate=0.9, seed=2):
-  """The shipped sphere policy as the z turn, from an SGS grasp it holds.
+  """The sphere's z gait as the z turn, from an SGS grasp it holds.
 
   (It drops about one start in ten within the first second; this test is of
   the sequencer, so its seed is one of the others.)
@@ -257,9 +258,10 @@ def test_only_the_first_plan_is_charged_for_starting_off_the_grasps_axis():
   assert sequencer.turns[0][0] == 'x'
 
 
-def test_a_switch_of_axis_waits_for_four_fingertips_for_a_second_at_most():
-  # (Switching, the sphere's policies drop it in three of seeds 0-11; this
-  # seed's is one of the others, and waits both ways.)
+@pytest.mark.parametrize('firm', [4, 6])
+def test_a_switch_of_axis_waits_for_four_fingertips_for_a_second_at_most(firm, monkeypatch):
+  # With six fingertips asked of a five-finger hand, every wait lasts the second.
+  monkeypatch.setattr(sequencer_module, '_FIRM_CONTACTS', firm)
   # Dead reckoning, so that the plan below is kept whatever the sphere does.
   env, _, sequencer, timestep = _both_sphere_policies(5, 'hand')
   sequencer.turns = [['z', 0.5], ['x', 0.5], ['z', 0.5], ['x', 0.5]]
@@ -270,17 +272,20 @@ def test_a_switch_of_axis_waits_for_four_fingertips_for_a_second_at_most():
     action = sequencer.select_action(timestep.observation)
     if acting is not None and sequencer.turns[0][0] != acting:  # A switch is due.
       if sequencer.axis == acting:  # It waits, and the acting policy goes on.
-        assert contacts < 4
+        assert contacts < firm
         waited += 1
         assert waited <= 20
       else:
-        assert contacts >= 4 or waited == 20
-        waits_ended.add('firm grasp' if contacts >= 4 else 'a second')
+        assert contacts >= firm or waited == 20
+        waits_ended.add('firm grasp' if contacts >= firm else 'a second')
         switches, waited = switches + 1, 0
     timestep = env.step(action)
     sequencer.observe(action, timestep)
   assert switches == 3, 'the sphere was dropped'
-  assert sequencer.waits > 0 and waits_ended == {'firm grasp', 'a second'}
+  if firm == 4:
+    assert sequencer.waits > 0 and waits_ended == {'firm grasp'}
+  else:  # Each of the three switches waited its whole second.
+    assert sequencer.waits == 20 * switches and waits_ended == {'a second'}
 
 
 def test_a_take_over_blends_the_two_policies_actions_for_its_first_steps():

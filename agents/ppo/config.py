@@ -14,20 +14,19 @@ class PPOConfig:
     unroll_length: control steps each worker collects per iteration, from a
       fresh reset (an episode cut short by the budget is bootstrapped).
     num_epochs: passes over an iteration's batch. With the default task
-      settings 8 passes also find the gait with 5 seeds of 5, and 6 with 10
-      of 10 as 10 do, clicking as early (median 2.05 M steps against 1.84 M,
-      p = 0.79) with the learner under 15 % of the loop's time where 10 take
-      about 20 % (docs/results.md, "Six passes"). 10 stay the default until
-      the runs built on the shipped ten-pass run are made again at 6.
+      settings 6 passes find the gait with 10 seeds of 10, as 10 passes do,
+      clicking as early (median 2.05 M steps against 1.84 M, p = 0.79), with
+      the learner under 15 % of the loop's time where 10 take about 20 %
+      (docs/results.md, "Six passes"); 8 found it with 5 of 5. The runs made
+      before 2026-12-24 used 10 (their config.json says so).
     num_minibatches: minibatches per pass; the batch is workers * unroll_length.
-      10 passes of 8 minibatches take 80 Adam steps of 512 samples per
-      4,096-step batch; with 4 of 4 (16 steps) PPO moved too little per sample
-      to find the regrasp in 5 M steps. With the 64-64 networks these ten
-      passes of 8 found the gait with 2 seeds of 3, as often as the 256-256
-      networks with ten passes of 32 (2 of 4), at a sixth of the update's
-      cost; fewer passes (2 of 64, 5 of 16, 8 of 8) did not find it then,
-      at 2 ms steps and 30 s training episodes (docs/lab.md, "The 10-pass
-      update").
+      6 passes of 8 minibatches take 48 Adam steps of 512 samples per
+      4,096-step batch. With 4 of 4 (16 steps) PPO moved too little per
+      sample to find the regrasp in 5 M steps; with the 64-64 networks ten
+      passes of 8 found the gait as often as the 256-256 networks with ten
+      passes of 32, at a sixth of the update's cost, where 2 of 64, 5 of 16
+      and 8 of 8 did not, at 2 ms steps and 30 s training episodes
+      (docs/lab.md, "The 10-pass update").
     policy_lag: updates by which the workers' policy trails the learner's. 0:
       the workers collect with the latest parameters, then idle while the
       learner updates. 1: they collect the next batch during the update, with
@@ -82,7 +81,7 @@ class PPOConfig:
       initial state, which is what finds the gait.
   """
   unroll_length: int = 2048
-  num_epochs: int = 10
+  num_epochs: int = 6
   num_minibatches: int = 8
   policy_lag: int = 0
   learning_rate: float = 3e-4
