@@ -82,8 +82,18 @@ MAX_LIFT_STEPS = 20
 # not its shipped runs/gait_<object>_<axis>. The sphere's z gait is seed 4 of the
 # five seeds of the default settings (runs/gait_sphere_z_episodes5/): they gait
 # alike, but the grasps seed 4 hands over are the ones the x pivot holds best
-# (docs/lab.md, "choosing the sphere's gait by its hand-overs").
-_RUNS = {('sphere', 'z'): 'runs/gait_sphere_z_episodes5/seed_4'}
+# (docs/lab.md, "choosing the sphere's gait by its hand-overs"). The cube's pair
+# was chosen the same way, on the design targets: the six-pass pivot of seed 1,
+# which drops less of what it takes over, and the cube gait trained from seed
+# 4's, which hands it the grasps it holds best (docs/lab.md, "the cube's pair").
+_RUNS = {('sphere', 'z'): 'runs/gait_sphere_z_episodes5/seed_4',
+         ('cube', 'z'): 'runs/gait_cube_z_from_seed4',
+         ('cube', 'x'): 'runs/gait_cube_x_epochs6_seeds/seed_1'}
+# How an object is re-oriented where not one way without lifts: the cube's slow
+# turns go the shorter way round and it sinks in the grasp, so it takes the
+# mirror images and the lift; the sphere drops more with either (docs/results.md,
+# "Re-orientation").
+_OPTIONS = {'cube': dict(mirrored=True, lift=True)}
 # The axes the policies turn about, in the hand frame.
 AXES = {'x': np.array([1.0, 0.0, 0.0]), 'z': np.array([0.0, 0.0, 1.0]),
         '-x': np.array([-1.0, 0.0, 0.0]), '-z': np.array([0.0, 0.0, -1.0])}
@@ -92,6 +102,11 @@ AXES = {'x': np.array([1.0, 0.0, 0.0]), 'z': np.array([0.0, 0.0, 1.0]),
 def default_run(shape, axis):
   """The run whose policy turns `shape` about `axis` in a re-orientation."""
   return _RUNS.get((shape, axis), f'runs/gait_{shape}_{axis}')
+
+
+def default_options(shape):
+  """Whether `shape`'s re-orientation adds mirror images and lifts: {'mirrored', 'lift'}."""
+  return dict(dict(mirrored=False, lift=False), **_OPTIONS.get(shape, {}))
 
 
 class Mirrored(core.Actor):

@@ -191,6 +191,21 @@ def _reorient(*args):
                         env=dict(os.environ, PYTHONWARNINGS='ignore'))
 
 
+def test_reorient_takes_the_objects_own_options_unless_told():
+  """The cube re-orients mirrored with lifts by default; a flag turns either off."""
+  assert sequencer_module.default_options('cube') == dict(mirrored=True, lift=True)
+  assert sequencer_module.default_options('sphere') == dict(mirrored=False, lift=False)
+  for flags, mirrored, lift in (((), True, True), (('--nolift',), True, False)):
+    result = _reorient('--object', 'cube', '--targets', 'z', '--init', 'fixed', '--episodes',
+                       '1', '--sensing', 'object', '--json', *flags)
+    assert result.returncode == 0, result.stderr[-3000:]
+    report = json.loads(result.stdout.strip().splitlines()[-1])
+    assert (report['mirrored'], report['lift']) == (mirrored, lift)
+    assert report['runs'] == dict(z=sequencer_module.default_run('cube', 'z'))
+    assert set(report['rates_rad_per_s']) == {'z', '-z'}  # The gait and its mirror image.
+    assert bool(report['sensing']['object']['episodes_detail'][0]['lift_steps']) <= lift
+
+
 def test_reorient_reports_each_sensing_on_turns_about_z():
   result = _reorient('--object', 'sphere', '--targets', 'z', '--init', 'fixed', '--episodes',
                      '2', '--json')
@@ -198,6 +213,7 @@ def test_reorient_reports_each_sensing_on_turns_about_z():
   report = json.loads(result.stdout.strip().splitlines()[-1])
   assert set(report['sensing']) == set(sequencer_module.SENSING)
   assert report['runs'] == dict(z=sequencer_module.default_run('sphere', 'z'))
+  assert not report['mirrored'] and not report['lift']  # The sphere's own options.
   evaluation = json.load(open(os.path.join(ROOT, report['runs']['z'], 'evaluation.json')))
   assert report['rates_rad_per_s']['z'] == pytest.approx(
       evaluation['rotation_rad_median'] / task_module.TIME_LIMIT)
