@@ -8,9 +8,8 @@ the cube's pair, the runs `sequencer.default_run` names) and their measured
 rates (median radians per 30 s in each run's `evaluation.json`), and with
 `--mirrored` their mirror images, about -z and -x; with `--lift` an object
 that has sunk in the grasp is carried back up before each switch of axis.
-Both, and how long a take-over blends the two policies' actions, default to
-the object's own (`sequencer.default_options`: for the cube, mirrored, with
-lifts and 0.8 s blends; for the others, one way, no lifts, 0.2 s).
+Both default to the object's own (`sequencer.default_options`: on for the
+cube, off for the others).
 For each sensing (the object's pose, or the hand's own) it prints the success rate within the
 task's 60 s, the time to success against the plan's time at those rates, the
 drops (and which policy was acting), and the final orientation error.
@@ -44,7 +43,6 @@ _Z_RUN = flags.DEFINE_string('z_run', None, 'The z-axis gait policy\'s run; defa
 _X_RUN = flags.DEFINE_string('x_run', None, 'The x-axis pivoting policy\'s run; default sequencer.default_run: runs/gait_<object>_x, for the cube the run chosen for re-orientation.')
 _MIRRORED = flags.DEFINE_bool('mirrored', None, 'Also run each policy\'s mirror image (dmgait/mirror.py), which turns about the opposite axis, so that every turn can go the shorter way round; default sequencer.default_options: on for the cube only.')
 _LIFT = flags.DEFINE_bool('lift', None, 'With the object\'s pose: before each switch of axis, first carry an object that has sunk in the grasp back up to the grasp centre\'s height (sequencer.Lift); default sequencer.default_options: on for the cube only.')
-_BLEND_STEPS = flags.DEFINE_integer('blend_steps', None, 'Control steps after a take-over that blend the two policies\' actions; default sequencer.default_options: 16 for the cube, 4 for the others.', lower_bound=0)
 _INIT = flags.DEFINE_enum('init', 'sgs', ['sgs', 'fixed'], 'Initial grasps: Stable Grasp Sampling or the fixed grasp.')
 _SEED = flags.DEFINE_integer('seed', 2000, 'Seed of the episodes (the same targets for every sensing).')
 _VIDEO = flags.DEFINE_string('video', None, 'Write the first episode of the first sensing as an mp4 here.')
@@ -157,7 +155,6 @@ def main(argv):
   options = sequencer_module.default_options(shape)
   mirrored = options['mirrored'] if _MIRRORED.value is None else _MIRRORED.value
   lift_on = options['lift'] if _LIFT.value is None else _LIFT.value
-  blend_steps = options['blend_steps'] if _BLEND_STEPS.value is None else _BLEND_STEPS.value
   if mirrored:
     actors, rates = sequencer_module.with_mirrors(actors, rates)
   results, video = {}, []
@@ -165,7 +162,7 @@ def main(argv):
     env = make_env(settings)  # The same seed: the same targets for each sensing.
     lift = (sequencer_module.Lift(env.physics, env.task.hand, env.task.action_scale)
             if lift_on and sensing == 'object' else None)
-    sequencer = sequencer_module.Sequencer(actors, rates, sensing, lift, blend_steps)
+    sequencer = sequencer_module.Sequencer(actors, rates, sensing, lift)
     episodes = [episode(env, sequencer, video if _VIDEO.value and i == 0 and not results
                         else None) for i in range(_EPISODES.value)]
     env.close()
@@ -174,15 +171,13 @@ def main(argv):
     import imageio  # pylint: disable=g-import-not-at-top
     imageio.mimwrite(_VIDEO.value, video, fps=round(1 / task_module.CONTROL_TIMESTEP))
   result = dict(object=shape, targets=_TARGETS.value, runs=runs, rates_rad_per_s=rates,
-                mirrored=mirrored, lift=lift_on, blend_steps=blend_steps, seed=_SEED.value,
-                sensing=results)
+                mirrored=mirrored, lift=lift_on, seed=_SEED.value, sensing=results)
   if _JSON.value:
     print(json.dumps(result))
     return
   print(f'reorient_{shape}, {_TARGETS.value} targets, {_EPISODES.value} episodes of up to '
         f'{reorientation.TIME_LIMIT:.0f} s{", mirrored" if mirrored else ""}'
-        f'{", lifts (object sensing)" if lift_on else ""}, blends of {blend_steps} steps; '
-        'rates ' +
+        f'{", lifts (object sensing)" if lift_on else ""}; rates ' +
         ', '.join(f'{axis} {rate:.2f} rad/s' for axis, rate in rates.items()))
   for sensing, r in results.items():
     seconds, ratio = r['seconds_to_success_median'], r['over_predicted_median']

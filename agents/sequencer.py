@@ -20,10 +20,9 @@ saves turning (`reorientation.plan`). A policy drops the object most often just
 after it takes over a grasp in motion, so a switch of axis waits, with the
 acting policy going on, until four fingertips hold (read from the hand's
 touch), for a second at most (docs/lab.md, "sequencing the sphere's
-policies"); then, for its first 0.2 s (the cube's: 0.8 s), the new policy's
-action is blended with the old one's, from a fifth of it to four fifths, which
-drops the object less than a switch at once (docs/lab.md, "blended
-take-overs"). With the
+policies"); then, for its first 0.2 s, the new policy's action is blended
+with the old one's, from a fifth of it to four fifths, which drops the object
+less than a switch at once (docs/lab.md, "blended take-overs"). With the
 object's pose it also sees a turn stall, the policy holding a grasp it cannot
 turn from, and has the other axis's policy turn 1 rad to regrasp before it
 plans again (docs/lab.md, "stalled turns, with blended take-overs").
@@ -62,8 +61,7 @@ STALL_STEPS = 40
 # ...so the other axis's policy turns this far (rad), which regrasps, and the
 # plan is made again from there.
 NUDGE_RAD = 1.0
-# For this many control steps after a take-over the action blends both policies'
-# (by default; each object's own in `default_options`).
+# For this many control steps after a take-over the action blends both policies'.
 BLEND_STEPS = 4
 # An episode's first plan starts with a turn about z unless that takes this
 # much longer (s): its grasp is one from SGS about z, which the z gait was
@@ -91,13 +89,11 @@ MAX_LIFT_STEPS = 20
 _RUNS = {('sphere', 'z'): 'runs/gait_sphere_z_episodes5/seed_4',
          ('cube', 'z'): 'runs/gait_cube_z_from_seed4',
          ('cube', 'x'): 'runs/gait_cube_x_epochs6_seeds/seed_1'}
-# How an object is re-oriented where not one way, without lifts, with blends of
-# BLEND_STEPS: the cube's slow turns go the shorter way round, it sinks in the
-# grasp, and its gait drops less of what it takes over when the pivot hands it
-# over for 0.8 s, so it takes the mirror images, the lift and blends of 16 steps;
-# the sphere drops more with the first two, and times out with the third
-# (docs/lab.md, "the cube's pair, and longer blends").
-_OPTIONS = {'cube': dict(mirrored=True, lift=True, blend_steps=16)}
+# How an object is re-oriented where not one way without lifts: the cube's slow
+# turns go the shorter way round and it sinks in the grasp, so it takes the
+# mirror images and the lift; the sphere drops more with either (docs/results.md,
+# "Re-orientation").
+_OPTIONS = {'cube': dict(mirrored=True, lift=True)}
 # The axes the policies turn about, in the hand frame.
 AXES = {'x': np.array([1.0, 0.0, 0.0]), 'z': np.array([0.0, 0.0, 1.0]),
         '-x': np.array([-1.0, 0.0, 0.0]), '-z': np.array([0.0, 0.0, -1.0])}
@@ -109,9 +105,8 @@ def default_run(shape, axis):
 
 
 def default_options(shape):
-  """How `shape` is re-oriented: {'mirrored', 'lift'} (bools), {'blend_steps'} (int)."""
-  return dict(dict(mirrored=False, lift=False, blend_steps=BLEND_STEPS),
-              **_OPTIONS.get(shape, {}))
+  """Whether `shape`'s re-orientation adds mirror images and lifts: {'mirrored', 'lift'}."""
+  return dict(dict(mirrored=False, lift=False), **_OPTIONS.get(shape, {}))
 
 
 class Mirrored(core.Actor):
@@ -179,7 +174,7 @@ def _matrix(observation, key):
 class Sequencer(core.Actor):
   """Runs axis policies, one turn after another, towards the task's target."""
 
-  def __init__(self, policies, rates, sensing='object', lift=None, blend_steps=BLEND_STEPS):
+  def __init__(self, policies, rates, sensing='object', lift=None):
     """Builds the sequencer.
 
     Args:
@@ -189,9 +184,6 @@ class Sequencer(core.Actor):
       lift: a `Lift` to carry a sunk object back up before each switch of
         axis; None switches as it finds the grasp. It reads the object's
         position, so it needs sensing 'object'.
-      blend_steps: for this many control steps after a take-over, the action
-        blends the new policy's with the old one's, from 1 / (blend_steps + 1)
-        of it to blend_steps / (blend_steps + 1); 0 switches at once.
     """
     if sensing not in SENSING:
       raise ValueError(f'Unknown sensing {sensing!r}; allowed: {", ".join(SENSING)}.')
@@ -204,13 +196,10 @@ class Sequencer(core.Actor):
     if set(rates) != set(policies) or min(rates.values()) <= 0:
       raise ValueError(f'every policy needs a positive rate; policies {sorted(policies)}, '
                        f'rates {rates}')
-    if blend_steps < 0:
-      raise ValueError(f'blend_steps is a number of control steps, 0 or more; got {blend_steps}')
     self._policies = policies
     self._rates = rates
     self._sensing = sensing
     self._lift = lift
-    self._blend_steps = int(blend_steps)
     self.turns = []  # The plan's turns still to make, the current one first.
     self.planned_turns = []  # The first plan, whole.
     self.axis = None  # The axis of the policy that acted last.
@@ -268,9 +257,9 @@ class Sequencer(core.Actor):
         self._handed_over, self._blended, self._lifted = self.axis, 0, 0
       self.axis = self.turns[0][0]
     action = self._policies[self.axis].select_action(observation)
-    if self._handed_over is not None and self._blended < self._blend_steps:
+    if self._handed_over is not None and self._blended < BLEND_STEPS:
       self._blended += 1
-      share = self._blended / (self._blend_steps + 1)  # The new policy's.
+      share = self._blended / (BLEND_STEPS + 1)  # The new policy's.
       action = (share * action
                 + (1.0 - share) * self._policies[self._handed_over].select_action(observation))
     return action

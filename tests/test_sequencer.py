@@ -183,8 +183,6 @@ def test_a_turn_off_the_policies_axes_is_refused():
     sequencer.observe_first(timestep._replace(observation=observation))
   with pytest.raises(ValueError, match="Unknown sensing 'camera'"):
     sequencer_module.Sequencer(dict(z=None), dict(z=1.0), 'camera')
-  with pytest.raises(ValueError, match='blend_steps is a number of control steps'):
-    sequencer_module.Sequencer(dict(z=None), dict(z=1.0), blend_steps=-1)
 
 
 def _reorient(*args):
@@ -194,17 +192,15 @@ def _reorient(*args):
 
 
 def test_reorient_takes_the_objects_own_options_unless_told():
-  """The cube re-orients mirrored, with lifts and long blends by default; a flag turns one off."""
-  assert sequencer_module.default_options('cube') == dict(mirrored=True, lift=True,
-                                                          blend_steps=16)
-  assert sequencer_module.default_options('sphere') == dict(
-      mirrored=False, lift=False, blend_steps=sequencer_module.BLEND_STEPS)
+  """The cube re-orients mirrored with lifts by default; a flag turns either off."""
+  assert sequencer_module.default_options('cube') == dict(mirrored=True, lift=True)
+  assert sequencer_module.default_options('sphere') == dict(mirrored=False, lift=False)
   for flags, mirrored, lift in (((), True, True), (('--nolift',), True, False)):
     result = _reorient('--object', 'cube', '--targets', 'z', '--init', 'fixed', '--episodes',
                        '1', '--sensing', 'object', '--json', *flags)
     assert result.returncode == 0, result.stderr[-3000:]
     report = json.loads(result.stdout.strip().splitlines()[-1])
-    assert (report['mirrored'], report['lift'], report['blend_steps']) == (mirrored, lift, 16)
+    assert (report['mirrored'], report['lift']) == (mirrored, lift)
     assert report['runs'] == dict(z=sequencer_module.default_run('cube', 'z'))
     assert set(report['rates_rad_per_s']) == {'z', '-z'}  # The gait and its mirror image.
     assert bool(report['sensing']['object']['episodes_detail'][0]['lift_steps']) <= lift
@@ -218,7 +214,6 @@ def test_reorient_reports_each_sensing_on_turns_about_z():
   assert set(report['sensing']) == set(sequencer_module.SENSING)
   assert report['runs'] == dict(z=sequencer_module.default_run('sphere', 'z'))
   assert not report['mirrored'] and not report['lift']  # The sphere's own options.
-  assert report['blend_steps'] == sequencer_module.BLEND_STEPS
   evaluation = json.load(open(os.path.join(ROOT, report['runs']['z'], 'evaluation.json')))
   assert report['rates_rad_per_s']['z'] == pytest.approx(
       evaluation['rotation_rad_median'] / task_module.TIME_LIMIT)
@@ -243,7 +238,7 @@ def test_reorient_without_the_x_policy_says_what_to_train(tmp_path):
   assert 'Traceback' not in result.stderr
 
 
-def _both_sphere_policies(seed, sensing, blend_steps=sequencer_module.BLEND_STEPS):
+def _both_sphere_policies(seed, sensing):
   """reorient_sphere reset with `seed`, the sphere's z and x policies, and a sequencer of them."""
   settings, config, saved = loading.load_run(SPHERE_Z)
   env = suite.load('hand', 'reorient_sphere', task_kwargs=loading.task_kwargs(
@@ -251,8 +246,7 @@ def _both_sphere_policies(seed, sensing, blend_steps=sequencer_module.BLEND_STEP
   keys = collection.observation_keys(env)
   actors = dict(z=loading.greedy_actor(config, saved, keys, 15),
                 x=loading.greedy_actor(*loading.load_run(SPHERE_X)[1:], keys, 15))
-  sequencer = sequencer_module.Sequencer(actors, dict(z=1.0, x=1.5), sensing,
-                                         blend_steps=blend_steps)
+  sequencer = sequencer_module.Sequencer(actors, dict(z=1.0, x=1.5), sensing)
   timestep = env.reset()
   sequencer.observe_first(timestep)
   return env, actors, sequencer, timestep
@@ -310,12 +304,11 @@ def test_a_switch_of_axis_waits_for_four_fingertips_for_a_second_at_most(firm, m
     assert sequencer.waits == 20 * switches and waits_ended == {'a second'}
 
 
-@pytest.mark.parametrize('blend_steps', [sequencer_module.BLEND_STEPS, 16])
-def test_a_take_over_blends_the_two_policies_actions_for_its_first_steps(blend_steps):
-  env, actors, sequencer, timestep = _both_sphere_policies(3, 'hand', blend_steps)
-  sequencer.turns = [['z', 0.2], ['x', 2.0]]
+def test_a_take_over_blends_the_two_policies_actions_for_its_first_steps():
+  env, actors, sequencer, timestep = _both_sphere_policies(3, 'hand')
+  sequencer.turns = [['z', 0.2], ['x', 1.0]]
   since_take_over = None
-  while since_take_over is None or since_take_over <= blend_steps + 2:
+  while since_take_over is None or since_take_over <= sequencer_module.BLEND_STEPS + 2:
     before = sequencer.axis
     action = sequencer.select_action(timestep.observation)
     own = actors[sequencer.axis].select_action(timestep.observation)
@@ -325,11 +318,11 @@ def test_a_take_over_blends_the_two_policies_actions_for_its_first_steps(blend_s
       np.testing.assert_allclose(action, own)
     else:
       since_take_over += 1
-      share = min(since_take_over / (blend_steps + 1), 1.0)
+      share = min(since_take_over / (sequencer_module.BLEND_STEPS + 1), 1.0)
       np.testing.assert_allclose(
           action, share * own + (1 - share) * actors['z'].select_action(timestep.observation),
           atol=1e-6)
-      # The blend leaves the x policy alone after blend_steps steps, and differs before.
+      # The blend leaves the x policy alone after BLEND_STEPS steps, and differs before.
       assert (share == 1.0) == np.allclose(action, own, atol=1e-6)
     timestep = env.step(action)
     sequencer.observe(action, timestep)
