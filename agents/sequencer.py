@@ -106,7 +106,7 @@ def default_run(shape, axis):
 
 def default_options(shape):
   """Whether `shape`'s re-orientation adds mirror images and lifts: {'mirrored', 'lift'}."""
-  return dict(dict(mirrored=False, lift=False), **_OPTIONS.get(shape, {}))
+  return {'mirrored': False, 'lift': False, **_OPTIONS.get(shape, {})}
 
 
 class Mirrored(core.Actor):
