@@ -44,6 +44,7 @@ _OBSERVATIONS = flags.DEFINE_list('observations', ['q', 'q_d', 'c', 't_n', 'n_ha
 _SGS_SECTOR = flags.DEFINE_float('sgs_sector', 120.0, 'Width (degrees) of each finger\'s sector of the SGS annulus (the task\'s default is 40; 72 splits the whole annulus among the five fingers): sectors wider than that overlap and stagger the fingers\' rolls, so that one finger reaches its limit while the others still have range, the state in which a gait lifts it.')
 _ACTION_SCALE = flags.DEFINE_float('action_scale', task_module.ACTION_SCALE, 'Set-point change (rad) per control step at action 1 (the task\'s default: 1 rad/s).')
 _DROP_PENALTY = flags.DEFINE_float('drop_penalty', 50.0, 'Reward lost on the step that drops the object (0: the paper\'s eq. 2 alone; see docs/lab.md).')
+_SINK_COST = flags.DEFINE_float('sink_cost', 0.0, 'Reward lost per control step per metre the object\'s centre is below the grasp centre, in training episodes (docs/lab.md); 0 for none.', lower_bound=0.0)
 _PERTURBATION_FORCE = flags.DEFINE_float('perturbation_force', 0.0, 'Random force (N) on the object in training episodes, redrawn at 10 Hz, as Hora trains; 0 for none. Evaluation is without it unless asked (agents/evaluate.py --perturbation_force).', lower_bound=0.0)
 _PHYSICS = flags.DEFINE_string('physics', '', 'MuJoCo step and solver settings that differ from every task\'s default (dmgait.task.PHYSICS, 10 ms steps), as key=value pairs: timestep=0.005,iterations=50.')
 _RUN_DIR = flags.DEFINE_string('run_dir', None, 'Where the run lives; default runs/<task>.')
@@ -83,7 +84,7 @@ def main(argv):
     settings = dict(task=_TASK.value, init=_INIT.value, seed=_SEED.value,
                     drop_penalty=_DROP_PENALTY.value, action_scale=_ACTION_SCALE.value,
                     sgs_sector_deg=_SGS_SECTOR.value, observations=list(_OBSERVATIONS.value),
-                    perturbation_force=_PERTURBATION_FORCE.value,
+                    perturbation_force=_PERTURBATION_FORCE.value, sink_cost=_SINK_COST.value,
                     physics=dataclasses.asdict(physics), num_steps=_NUM_STEPS.value,
                     num_workers=_NUM_WORKERS.value)
     if _INIT_FROM.value:

@@ -24,6 +24,7 @@ class GraspState:
   num_contacts: int  # n_c: how many fingertips touch the object.
   other_hand_contact: bool  # A link or the palm touches the object.
   dropped: bool  # Resting on the palm or the table, or out of reach.
+  depth: float = 0.0  # How far (m) the object's centre is below the grasp centre; 0 above.
 
   @property
   def held_by_fingertips(self):
@@ -94,4 +95,5 @@ class GraspMonitor:
         fingertips_touching=readings[6:6 + self._num_tips] > 0,
         num_contacts=num_contacts,
         other_hand_contact=hand > num_contacts,
-        dropped=palm > 0 or total > hand or x * x + y * y + z * z > DROP_DISTANCE**2)
+        dropped=palm > 0 or total > hand or x * x + y * y + z * z > DROP_DISTANCE**2,
+        depth=max(0.0, -z))

@@ -138,7 +138,7 @@ class Gait(composer.Task):
   def __init__(self, hand, obj, axis, initializer,
                observations=tuple(OBSERVATION_COMPONENTS),
                action_scale=ACTION_SCALE, perturbation_force=0.0,
-               perturbation_rate=10.0, drop_penalty=0.0, log_observables=False,
+               perturbation_rate=10.0, drop_penalty=0.0, sink_cost=0.0, log_observables=False,
                physics=None):
     """Builds the task; `dmgait.suite.hand.TaskOptions` checks the options.
 
@@ -155,6 +155,9 @@ class Gait(composer.Task):
       drop_penalty: subtracted from the reward of the step that drops the
         object. 0 is the paper's eq. 2; a positive penalty removes eq. 2's
         incentive to end an episode early (docs/lab.md).
+      sink_cost: reward lost per control step per metre the object's centre is
+        below the grasp centre: a sunk object is the one a take-over drops
+        (docs/lab.md); 0 is eq. 2.
       log_observables: also put the reward's inputs and the object's state in
         every observation, for logging (the policy must not read them).
       physics: `PhysicsOptions`, or a dict of some of their fields; None for
@@ -167,6 +170,7 @@ class Gait(composer.Task):
     self._initializer = initializer
     self._action_scale = float(action_scale)
     self._drop_penalty = float(drop_penalty)
+    self._sink_cost = float(sink_cost)
     self._perturbation_force = float(perturbation_force)
     self._perturbation_period = 1.0 / float(perturbation_rate)
 
@@ -298,6 +302,7 @@ class Gait(composer.Task):
     held = (state.num_contacts >= 3 and self._axis_angle <= PHI_MAX
             and not state.other_hand_contact)
     self._reward = min(R_MAX, self._spin) if held else min(0.0, self._spin)
+    self._reward -= self._sink_cost * state.depth
     if state.dropped:
       self._reward -= self._drop_penalty
 

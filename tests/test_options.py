@@ -24,6 +24,8 @@ from dmgait import task as task_module
      'Noise scales must be finite and >= 0'),
     (lambda: suite.load('hand', 'gait_cube_z', task_kwargs={'perturbation_force': -1}),
      'perturbation_force must be >= 0'),
+    (lambda: suite.load('hand', 'gait_cube_z', task_kwargs={'sink_cost': -1}),
+     'sink_cost must be >= 0'),
     (lambda: suite.load('hand', 'gait_cube_z', task_kwargs={'init': 'fixed', 'bank_size': 3}),
      "for init='fixed'"),
     (lambda: suite.load('hand', 'gait_cube_z', task_kwargs={'bank_size': 0}),

@@ -4,6 +4,7 @@ import mujoco
 import numpy as np
 import pytest
 
+from dmgait import grasp
 from dmgait import metrics
 from dmgait import scripted_gait
 from dmgait import task as task_module
@@ -163,3 +164,20 @@ def test_the_rewarded_spin_follows_each_step_of_a_gait(make_env):
   assert not env.summary()['dropped'] and sum(turns) > 0
   assert np.corrcoef(spins, turns)[0, 1] > 0.95
   assert 0.6 < sum(spins) / sum(turns) < 1.0
+
+
+@pytest.mark.parametrize('height,cost', [(-0.01, 0.1), (-0.004, 0.04), (0.01, 0.0)])
+def test_a_sunk_object_costs_its_depth_below_the_grasp_centre(make_env, height, cost):
+  env = make_env('gait_sphere_z', init='fixed', sink_cost=10.0)
+  env.reset()
+  start = env.task.object.qpos_address
+  env.physics.data.qpos[start:start + 3] = np.add(grasp.GRASP_CENTRE, (0.0, 0.0, height))
+  assert _spin(env, np.zeros(3)) == pytest.approx(-cost)
+  assert env.task.grasp_state.depth == pytest.approx(max(0.0, -height))
+  assert not env.task.grasp_state.dropped
+
+
+def test_the_paper_reward_has_no_sink_cost(held):
+  start = held.task.object.qpos_address
+  held.physics.data.qpos[start + 2] = grasp.GRASP_CENTRE[2] - 0.01
+  assert _spin(held, np.zeros(3)) == 0.0

@@ -100,12 +100,12 @@ def test_a_run_with_a_privileged_value_and_a_finger_shared_policy_trains_and_eva
   assert 'rotation_rad_median' in json.loads(result.stdout.strip().splitlines()[-1])
 
 
-def test_a_run_with_wide_sectors_an_action_scale_physics_and_pushes_evaluates_as_trained(
+def test_a_run_with_wide_sectors_an_action_scale_physics_pushes_and_a_sink_cost_evaluates_as_trained(
     tmp_path):
   run_dir = tmp_path / 'run'
   result = run('run_ppo.py', '--num_steps', '512', '--num_workers', '1', '--run_dir',
                str(run_dir), '--sgs_sector', '72', '--action_scale', '0.04', '--physics',
-               'timestep=0.005', '--perturbation_force', '20', *TINY)
+               'timestep=0.005', '--perturbation_force', '20', '--sink_cost', '5', *TINY)
   assert result.returncode == 0, result.stderr[-3000:]
   settings = json.loads((run_dir / 'config.json').read_text())
   assert settings['sgs_sector_deg'] == 72
@@ -119,6 +119,8 @@ def test_a_run_with_wide_sectors_an_action_scale_physics_and_pushes_evaluates_as
   # Its training episodes pushed the object, 20 N: out of every grasp; its
   # evaluation does not, unless asked.
   assert loading.training_task_kwargs(settings)['perturbation_force'] == 20
+  # Its sink cost shaped training alone: evaluation scores eq. 2.
+  assert loading.training_task_kwargs(settings)['sink_cost'] == 5
   assert [float(row['drop_rate']) for row in run_logs.read(run_dir / 'metrics.csv')] == [1.0, 1.0]
   result = run('evaluate.py', '--run', str(run_dir), '--episodes', '1', '--json')
   assert result.returncode == 0, result.stderr[-3000:]

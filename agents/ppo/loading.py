@@ -33,6 +33,7 @@ def task_kwargs(settings, init=None, **overrides):
 def training_task_kwargs(settings, **overrides):
   """The task options of a run's training episodes: its evaluation's, and its disturbances."""
   return task_kwargs(settings, perturbation_force=settings.get('perturbation_force', 0.0),
+                     sink_cost=settings.get('sink_cost', 0.0),
                      **overrides)
 
 

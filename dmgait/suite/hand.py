@@ -37,6 +37,8 @@ class TaskOptions:
     drop_penalty: subtracted from the reward of the step that drops the
       object; 0 is the paper's eq. 2, and a positive penalty removes its
       incentive to end an episode early (docs/lab.md).
+    sink_cost: reward lost per control step per metre the object is below
+      the grasp centre; 0 for none.
     action_scale: set-point change (rad) per control step at action 1.
     log_observables: add the reward's inputs and the object's state to the
       observation, for logging (the policy must not read them).
@@ -57,6 +59,7 @@ class TaskOptions:
   perturbation_force: float = 0.0
   perturbation_rate: float = 10.0
   drop_penalty: float = 0.0
+  sink_cost: float = 0.0
   action_scale: float = task_module.ACTION_SCALE
   log_observables: bool = False
   random: object = None
@@ -96,6 +99,8 @@ class TaskOptions:
       raise ValueError(f'Noise scales must be finite and >= 0, got {noise}.')
     if not self.drop_penalty >= 0:
       raise ValueError(f'drop_penalty must be >= 0, got {self.drop_penalty}.')
+    if not self.sink_cost >= 0:
+      raise ValueError(f'sink_cost must be >= 0, got {self.sink_cost}.')
     if not self.action_scale > 0:
       raise ValueError(f'action_scale must be > 0 (rad per control step), '
                        f'got {self.action_scale}.')
@@ -144,6 +149,7 @@ def _task_arguments(options):
   return dict(observations=options.observations, action_scale=options.action_scale,
               perturbation_force=options.perturbation_force,
               perturbation_rate=options.perturbation_rate, drop_penalty=options.drop_penalty,
+              sink_cost=options.sink_cost,
               log_observables=options.log_observables, physics=options.physics)
 
 
