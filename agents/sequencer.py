@@ -288,22 +288,16 @@ class Sequencer(core.Actor):
       if self._turned(float(step @ AXES[self.axis])):
         self._plan(orientation, self._target, replan=True)
       elif self._stalled():
-        others = [axis for axis in self._policies if axis.lstrip('-') != self.axis.lstrip('-')]
-        if others:
-          self.turns.insert(0, [self._regrasp_axis(others, orientation), NUDGE_RAD])
+        # A policy about the other axis, either way round, regrasps.
+        other = next((axis for axis in self._policies
+                      if axis.lstrip('-') != self.axis.lstrip('-')), None)
+        if other is not None:
+          self.turns.insert(0, [other, NUDGE_RAD])
           self._progress = None
           self.stalls += 1
     elif not self.turns:  # Within the plan's tolerance, but not yet the task's success.
       self._plan(orientation, self._target, replan=True)
     self._orientation = orientation
-
-  def _regrasp_axis(self, axes, orientation):
-    """Of `axes`, the one whose regrasp turn leaves the quicker plan to the target."""
-    def seconds(axis):
-      after = reorientation.turn_matrix(axis, NUDGE_RAD) @ orientation
-      turns = reorientation.plan(self._target @ after.T, self._rates, _PLAN_TOLERANCE) or []
-      return sum(angle / self._rates[a] for a, angle in turns)
-    return min(axes, key=seconds)
 
   def _turned(self, angle):
     """Counts `angle` of the turn in progress; whether that made it."""
