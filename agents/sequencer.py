@@ -83,12 +83,14 @@ MAX_LIFT_STEPS = 20
 # five seeds of the default settings (runs/gait_sphere_z_episodes5/): they gait
 # alike, but the grasps seed 4 hands over are the ones the x pivot holds best
 # (docs/lab.md, "choosing the sphere's gait by its hand-overs"). The cube's pair
-# was chosen the same way, on the design targets: the six-pass pivot of seed 1,
-# which drops less of what it takes over, and the cube gait trained from seed
-# 4's, which hands it the grasps it holds best (docs/lab.md, "the cube's pair").
+# was chosen the same way, the best of 21 on 1,000 design targets: the cube gait
+# trained from seed 4's (seed 0) and the six-pass pivot (seed 1), each trained
+# with a cost on the cube sinking in the grasp (`--sink_cost` 30 and 10); it drops
+# less than the earlier pair on 950 other targets too (docs/lab.md, "1,000 design
+# targets, and a cost on sinking").
 _RUNS = {('sphere', 'z'): 'runs/gait_sphere_z_episodes5/seed_4',
-         ('cube', 'z'): 'runs/gait_cube_z_from_seed4',
-         ('cube', 'x'): 'runs/gait_cube_x_epochs6_seeds/seed_1'}
+         ('cube', 'z'): 'runs/gait_cube_z_from_seed4_sink30',
+         ('cube', 'x'): 'runs/gait_cube_x_epochs6_sink10'}
 # How an object is re-oriented where not one way without lifts: the cube's slow
 # turns go the shorter way round and it sinks in the grasp, so it takes the
 # mirror images and the lift; the sphere drops more with either (docs/results.md,

@@ -32,9 +32,7 @@ THRESHOLDS = dict(z=(2 * math.pi, 20), x=(math.pi, 5), y=(math.pi, 5))
 # The episode's seed; evaluate.py's own (1000) where not given. The cylinder's pivot
 # drops 10 % of its episodes and stalls in some more, the first of seed 1000 among them
 # (docs/results.md): its test episode is the first of the next seed.
-# The cube gait that re-orients the cube (sequencer.default_run) drops 30 % of its
-# episodes alone, the first of seed 1000 among them: its test episode is the next seed's.
-SEEDS = dict(gait_cylinder_x=1001, gait_cube_z_from_seed4=1001)
+SEEDS = dict(gait_cylinder_x=1001)
 
 
 def test_the_shipped_runs_are_found():
