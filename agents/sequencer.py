@@ -83,7 +83,7 @@ MAX_LIFT_STEPS = 20
 # five seeds of the default settings (runs/gait_sphere_z_episodes5/): they gait
 # alike, but the grasps seed 4 hands over are the ones the x pivot holds best
 # (docs/lab.md, "choosing the sphere's gait by its hand-overs"). The cube's pair
-# was chosen the same way, the best of 21 on 1,000 design targets: the cube gait
+# was chosen the same way, the best of 22 on 1,000 design targets: the cube gait
 # trained from seed 4's (seed 0) and the six-pass pivot (seed 1), each trained
 # with a cost on the cube sinking in the grasp (`--sink_cost` 30 and 10); it drops
 # less than the earlier pair on 950 other targets too (docs/lab.md, "1,000 design
