@@ -83,13 +83,14 @@ MAX_LIFT_STEPS = 20
 # five seeds of the default settings (runs/gait_sphere_z_episodes5/): they gait
 # alike, but the grasps seed 4 hands over are the ones the x pivot holds best
 # (docs/lab.md, "choosing the sphere's gait by its hand-overs"). The cube's pair
-# was chosen the same way, the best of 22 on 1,000 design targets: the cube gait
-# trained from seed 4's (seed 0) and the six-pass pivot (seed 1), each trained
-# with a cost on the cube sinking in the grasp (`--sink_cost` 30 and 10); it drops
-# less than the earlier pair on 950 other targets too (docs/lab.md, "1,000 design
-# targets, and a cost on sinking").
+# was chosen the same way, on 1,000 design targets and then 1,950 more: the cube
+# gait trained from seed 4's (seed 0, then 3 M steps more) and the six-pass pivot
+# (seed 1), each trained with a cost on the cube sinking in the grasp
+# (`--sink_cost` 30 and 10); 2,000 targets that chose nothing confirm it
+# (docs/lab.md, "1,000 design targets, and a cost on sinking", and "the cube's
+# pair at its floor").
 _RUNS = {('sphere', 'z'): 'runs/gait_sphere_z_episodes5/seed_4',
-         ('cube', 'z'): 'runs/gait_cube_z_from_seed4_sink30',
+         ('cube', 'z'): 'runs/gait_cube_z_from_seed4_sink30_6M',
          ('cube', 'x'): 'runs/gait_cube_x_epochs6_sink10'}
 # How an object is re-oriented where not one way without lifts: the cube's slow
 # turns go the shorter way round and it sinks in the grasp, so it takes the
