@@ -86,9 +86,9 @@ MAX_LIFT_STEPS = 20
 # was chosen the same way, on 1,000 design targets and then 1,950 more: the cube
 # gait trained from seed 4's (seed 0, then 3 M steps more) and the six-pass pivot
 # (seed 1), each trained with a cost on the cube sinking in the grasp
-# (`--sink_cost` 30 and 10); 2,000 targets that chose nothing confirm it
-# (docs/lab.md, "1,000 design targets, and a cost on sinking", and "the cube's
-# pair at its floor").
+# (`--sink_cost` 30 and 10); on 2,000 targets that chose nothing it drops 9.8 %,
+# the earlier pair 10.6 % (docs/lab.md, "1,000 design targets, and a cost on
+# sinking", and "the cube's pair at its floor").
 _RUNS = {('sphere', 'z'): 'runs/gait_sphere_z_episodes5/seed_4',
          ('cube', 'z'): 'runs/gait_cube_z_from_seed4_sink30_6M',
          ('cube', 'x'): 'runs/gait_cube_x_epochs6_sink10'}
