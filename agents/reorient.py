@@ -3,13 +3,15 @@
     python agents/reorient.py --object cube --episodes 50
 
 Runs `agents/sequencer.py` on `reorient_<object>` with the trained policies
-`runs/gait_<object>_z` and `runs/gait_<object>_x` (for the sphere's z gait and
-the cube's pair, the runs `sequencer.default_run` names) and their measured
+`runs/gait_<object>_z` and `runs/gait_<object>_x` (for the sphere's and the
+cube's pairs, the runs `sequencer.default_run` names) and their measured
 rates (median radians per 30 s in each run's `evaluation.json`), and with
 `--mirrored` their mirror images, about -z and -x; with `--lift` an object
-that has sunk in the grasp is carried back up before each switch of axis.
-Both default to the object's own (`sequencer.default_options`: on for the
-cube, off for the others).
+that has sunk in the grasp is carried back up before each switch of axis;
+`--regrasp_axes` names the axes whose stalled turns the other axis regrasps.
+Each defaults to the object's own (`sequencer.default_options`: for the cube
+mirrored, lifted, and its stalled gait goes on; for the others one way, no
+lifts, every stall regrasped).
 For each sensing (the object's pose, or the hand's own) it prints the success rate within the
 task's 60 s, the time to success against the plan's time at those rates, the
 drops (and which policy was acting), and the final orientation error.
@@ -40,9 +42,10 @@ _EPISODES = flags.DEFINE_integer('episodes', 50, 'Episodes per sensing.')
 _TARGETS = flags.DEFINE_enum('targets', 'uniform', list(reorientation.TARGETS), 'Target orientations: uniform over rotations, at least 90 degrees away (far), or about z alone.')
 _SENSING = flags.DEFINE_list('sensing', list(sequencer_module.SENSING), 'What tells a turn is made: the object\'s pose (object) or the hand\'s own sensing (hand); each is reported.')
 _Z_RUN = flags.DEFINE_string('z_run', None, 'The z-axis gait policy\'s run; default sequencer.default_run: runs/gait_<object>_z, for the sphere and the cube the runs chosen for re-orientation.')
-_X_RUN = flags.DEFINE_string('x_run', None, 'The x-axis pivoting policy\'s run; default sequencer.default_run: runs/gait_<object>_x, for the cube the run chosen for re-orientation.')
+_X_RUN = flags.DEFINE_string('x_run', None, 'The x-axis pivoting policy\'s run; default sequencer.default_run: runs/gait_<object>_x, for the sphere and the cube the runs chosen for re-orientation.')
 _MIRRORED = flags.DEFINE_bool('mirrored', None, 'Also run each policy\'s mirror image (dmgait/mirror.py), which turns about the opposite axis, so that every turn can go the shorter way round; default sequencer.default_options: on for the cube only.')
 _LIFT = flags.DEFINE_bool('lift', None, 'With the object\'s pose: before each switch of axis, first carry an object that has sunk in the grasp back up to the grasp centre\'s height (sequencer.Lift); default sequencer.default_options: on for the cube only.')
+_REGRASP_AXES = flags.DEFINE_list('regrasp_axes', None, 'With the object\'s pose: the axes (of z and x) whose stalled turns are handed to the other axis\'s policy to regrasp; a stalled turn about another goes on; default sequencer.default_options: both, for the cube x alone.')
 _INIT = flags.DEFINE_enum('init', 'sgs', ['sgs', 'fixed'], 'Initial grasps: Stable Grasp Sampling or the fixed grasp.')
 _SEED = flags.DEFINE_integer('seed', 2000, 'Seed of the episodes (the same targets for every sensing).')
 _VIDEO = flags.DEFINE_string('video', None, 'Write the first episode of the first sensing as an mp4 here.')
@@ -133,6 +136,8 @@ def main(argv):
   unknown = set(_SENSING.value) - set(sequencer_module.SENSING)
   if unknown or not _SENSING.value:
     cli.fail(f'--sensing takes {", ".join(sequencer_module.SENSING)}, got {_SENSING.value}')
+  if not set(_REGRASP_AXES.value or ()) <= {'z', 'x'}:
+    cli.fail(f'--regrasp_axes takes z and x, or nothing for no regrasps; got {_REGRASP_AXES.value}')
   runs = dict(z=_Z_RUN.value or sequencer_module.default_run(shape, 'z'))
   if _TARGETS.value != 'z':  # Turns off the z axis need the pivoting policy.
     runs['x'] = _X_RUN.value or sequencer_module.default_run(shape, 'x')
@@ -155,6 +160,7 @@ def main(argv):
   options = sequencer_module.default_options(shape)
   mirrored = options['mirrored'] if _MIRRORED.value is None else _MIRRORED.value
   lift_on = options['lift'] if _LIFT.value is None else _LIFT.value
+  regrasp_axes = options['regrasp_axes'] if _REGRASP_AXES.value is None else _REGRASP_AXES.value
   if mirrored:
     actors, rates = sequencer_module.with_mirrors(actors, rates)
   results, video = {}, []
@@ -162,7 +168,7 @@ def main(argv):
     env = make_env(settings)  # The same seed: the same targets for each sensing.
     lift = (sequencer_module.Lift(env.physics, env.task.hand, env.task.action_scale)
             if lift_on and sensing == 'object' else None)
-    sequencer = sequencer_module.Sequencer(actors, rates, sensing, lift)
+    sequencer = sequencer_module.Sequencer(actors, rates, sensing, lift, regrasp_axes)
     episodes = [episode(env, sequencer, video if _VIDEO.value and i == 0 and not results
                         else None) for i in range(_EPISODES.value)]
     env.close()
@@ -171,13 +177,15 @@ def main(argv):
     import imageio  # pylint: disable=g-import-not-at-top
     imageio.mimwrite(_VIDEO.value, video, fps=round(1 / task_module.CONTROL_TIMESTEP))
   result = dict(object=shape, targets=_TARGETS.value, runs=runs, rates_rad_per_s=rates,
-                mirrored=mirrored, lift=lift_on, seed=_SEED.value, sensing=results)
+                mirrored=mirrored, lift=lift_on, regrasp_axes=list(regrasp_axes),
+                seed=_SEED.value, sensing=results)
   if _JSON.value:
     print(json.dumps(result))
     return
   print(f'reorient_{shape}, {_TARGETS.value} targets, {_EPISODES.value} episodes of up to '
         f'{reorientation.TIME_LIMIT:.0f} s{", mirrored" if mirrored else ""}'
-        f'{", lifts (object sensing)" if lift_on else ""}; rates ' +
+        f'{", lifts (object sensing)" if lift_on else ""}, regrasps of stalled turns about '
+        f'{", ".join(regrasp_axes) or "no axis"}; rates ' +
         ', '.join(f'{axis} {rate:.2f} rad/s' for axis, rate in rates.items()))
   for sensing, r in results.items():
     seconds, ratio = r['seconds_to_success_median'], r['over_predicted_median']

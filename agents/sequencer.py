@@ -61,6 +61,8 @@ STALL_STEPS = 40
 # ...so the other axis's policy turns this far (rad), which regrasps, and the
 # plan is made again from there.
 NUDGE_RAD = 1.0
+# The axes whose stalled turns are so regrasped, where an object does not say.
+REGRASP_AXES = ('z', 'x')
 # For this many control steps after a take-over the action blends both policies'.
 BLEND_STEPS = 4
 # An episode's first plan starts with a turn about z unless that takes this
@@ -80,9 +82,12 @@ SUNK = 0.005
 MAX_LIFT_STEPS = 20
 # The runs an object's re-orientation takes its axis policies from, where they are
 # not its shipped runs/gait_<object>_<axis>. The sphere's z gait is seed 4 of the
-# five seeds of the default settings (runs/gait_sphere_z_episodes5/): they gait
+# seeds of the default settings (runs/gait_sphere_z_episodes5/): they gait
 # alike, but the grasps seed 4 hands over are the ones the x pivot holds best
-# (docs/lab.md, "choosing the sphere's gait by its hand-overs"). The cube's pair
+# (docs/lab.md, "choosing the sphere's gait by its hand-overs"); its pivot is the
+# six-pass one, which holds them better than the shipped ten-pass pivot: on 2,000
+# targets that chose nothing it drops 9.1 %, the shipped 12.2 % (docs/lab.md,
+# "the sphere's pivot at six passes"). The cube's pair
 # was chosen the same way, on 1,000 design targets and then 1,950 more: the cube
 # gait trained from seed 4's (seed 0, then 3 M steps more) and the six-pass pivot
 # (seed 1), each trained with a cost on the cube sinking in the grasp
@@ -90,13 +95,17 @@ MAX_LIFT_STEPS = 20
 # the earlier pair 10.6 % (docs/lab.md, "1,000 design targets, and a cost on
 # sinking", and "the cube's pair at its floor").
 _RUNS = {('sphere', 'z'): 'runs/gait_sphere_z_episodes5/seed_4',
+         ('sphere', 'x'): 'runs/gait_sphere_x_epochs6',
          ('cube', 'z'): 'runs/gait_cube_z_from_seed4_sink30_6M',
          ('cube', 'x'): 'runs/gait_cube_x_epochs6_sink10'}
-# How an object is re-oriented where not one way without lifts: the cube's slow
-# turns go the shorter way round and it sinks in the grasp, so it takes the
-# mirror images and the lift; the sphere drops more with either (docs/results.md,
-# "Re-orientation").
-_OPTIONS = {'cube': dict(mirrored=True, lift=True)}
+# How an object is re-oriented where not one way, without lifts, with every
+# stall regrasped: the cube's slow turns go the shorter way round and it sinks
+# in the grasp, so it takes the mirror images and the lift; the sphere drops
+# more with either (docs/results.md, "Re-orientation"). A regrasp of the cube's
+# stalled gait loses it more often than the gait does by going on: on 6,950
+# targets, 44 drops fewer against 25 more time-outs (docs/lab.md, "the cube's
+# stalled gait goes on").
+_OPTIONS = {'cube': dict(mirrored=True, lift=True, regrasp_axes=('x',))}
 # The axes the policies turn about, in the hand frame.
 AXES = {'x': np.array([1.0, 0.0, 0.0]), 'z': np.array([0.0, 0.0, 1.0]),
         '-x': np.array([-1.0, 0.0, 0.0]), '-z': np.array([0.0, 0.0, -1.0])}
@@ -108,8 +117,9 @@ def default_run(shape, axis):
 
 
 def default_options(shape):
-  """Whether `shape`'s re-orientation adds mirror images and lifts: {'mirrored', 'lift'}."""
-  return {'mirrored': False, 'lift': False, **_OPTIONS.get(shape, {})}
+  """How `shape` is re-oriented: {'mirrored', 'lift', 'regrasp_axes'} (`Sequencer`'s)."""
+  return {'mirrored': False, 'lift': False, 'regrasp_axes': REGRASP_AXES,
+          **_OPTIONS.get(shape, {})}
 
 
 class Mirrored(core.Actor):
@@ -177,7 +187,7 @@ def _matrix(observation, key):
 class Sequencer(core.Actor):
   """Runs axis policies, one turn after another, towards the task's target."""
 
-  def __init__(self, policies, rates, sensing='object', lift=None):
+  def __init__(self, policies, rates, sensing='object', lift=None, regrasp_axes=REGRASP_AXES):
     """Builds the sequencer.
 
     Args:
@@ -187,6 +197,9 @@ class Sequencer(core.Actor):
       lift: a `Lift` to carry a sunk object back up before each switch of
         axis; None switches as it finds the grasp. It reads the object's
         position, so it needs sensing 'object'.
+      regrasp_axes: the axes, of 'z' and 'x', whose stalled turns (either way
+        round) are handed to the other axis to regrasp; a stalled turn about
+        another goes on.
     """
     if sensing not in SENSING:
       raise ValueError(f'Unknown sensing {sensing!r}; allowed: {", ".join(SENSING)}.')
@@ -196,6 +209,8 @@ class Sequencer(core.Actor):
     if 'z' not in policies:
       raise ValueError('the sequencer needs the z-axis gait policy: episodes start from grasps '
                        'about z')
+    if not set(regrasp_axes) <= {'z', 'x'}:
+      raise ValueError(f'regrasp_axes are of z and x, got {list(regrasp_axes)}')
     if set(rates) != set(policies) or min(rates.values()) <= 0:
       raise ValueError(f'every policy needs a positive rate; policies {sorted(policies)}, '
                        f'rates {rates}')
@@ -203,6 +218,7 @@ class Sequencer(core.Actor):
     self._rates = rates
     self._sensing = sensing
     self._lift = lift
+    self._regrasp_axes = tuple(regrasp_axes)
     self.turns = []  # The plan's turns still to make, the current one first.
     self.planned_turns = []  # The first plan, whole.
     self.axis = None  # The axis of the policy that acted last.
@@ -290,7 +306,7 @@ class Sequencer(core.Actor):
       step = reorientation.rotation_vector(orientation @ self._orientation.T)
       if self._turned(float(step @ AXES[self.axis])):
         self._plan(orientation, self._target, replan=True)
-      elif self._stalled():
+      elif self.axis.lstrip('-') in self._regrasp_axes and self._stalled():
         # A policy about the other axis, either way round, regrasps.
         other = next((axis for axis in self._policies
                       if axis.lstrip('-') != self.axis.lstrip('-')), None)

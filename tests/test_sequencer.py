@@ -183,6 +183,8 @@ def test_a_turn_off_the_policies_axes_is_refused():
     sequencer.observe_first(timestep._replace(observation=observation))
   with pytest.raises(ValueError, match="Unknown sensing 'camera'"):
     sequencer_module.Sequencer(dict(z=None), dict(z=1.0), 'camera')
+  with pytest.raises(ValueError, match=r"regrasp_axes are of z and x, got \['y'\]"):
+    sequencer_module.Sequencer(dict(z=None), dict(z=1.0), regrasp_axes=('y',))
 
 
 def _reorient(*args):
@@ -192,15 +194,21 @@ def _reorient(*args):
 
 
 def test_reorient_takes_the_objects_own_options_unless_told():
-  """The cube re-orients mirrored with lifts by default; a flag turns either off."""
-  assert sequencer_module.default_options('cube') == dict(mirrored=True, lift=True)
-  assert sequencer_module.default_options('sphere') == dict(mirrored=False, lift=False)
-  for flags, mirrored, lift in (((), True, True), (('--nolift',), True, False)):
+  """The cube re-orients mirrored with lifts, regrasping only a stalled pivot, by default;
+  a flag changes each."""
+  assert sequencer_module.default_options('cube') == dict(mirrored=True, lift=True,
+                                                          regrasp_axes=('x',))
+  assert sequencer_module.default_options('sphere') == dict(mirrored=False, lift=False,
+                                                            regrasp_axes=('z', 'x'))
+  for flags, mirrored, lift, regrasp_axes in (((), True, True, ['x']),
+                                              (('--nolift', '--regrasp_axes=z,x'), True, False,
+                                               ['z', 'x'])):
     result = _reorient('--object', 'cube', '--targets', 'z', '--init', 'fixed', '--episodes',
                        '1', '--sensing', 'object', '--json', *flags)
     assert result.returncode == 0, result.stderr[-3000:]
     report = json.loads(result.stdout.strip().splitlines()[-1])
-    assert (report['mirrored'], report['lift']) == (mirrored, lift)
+    assert (report['mirrored'], report['lift'], report['regrasp_axes']) == (
+        mirrored, lift, regrasp_axes)
     assert report['runs'] == dict(z=sequencer_module.default_run('cube', 'z'))
     assert set(report['rates_rad_per_s']) == {'z', '-z'}  # The gait and its mirror image.
     assert bool(report['sensing']['object']['episodes_detail'][0]['lift_steps']) <= lift
@@ -229,6 +237,13 @@ def test_reorient_reports_each_sensing_on_turns_about_z():
     assert set(sensing['drops_by_axis']) == {'z'}
     assert sum(sensing['drops_by_axis'].values()) == sum(
         e['dropped'] for e in sensing['episodes_detail'])
+
+
+def test_reorient_refuses_regrasps_about_an_axis_it_has_no_policy_for():
+  result = _reorient('--object', 'sphere', '--regrasp_axes', 'x,y')
+  assert result.returncode == 2
+  assert "--regrasp_axes takes z and x, or nothing for no regrasps; got ['x', 'y']" in result.stderr
+  assert 'Traceback' not in result.stderr
 
 
 def test_reorient_without_the_x_policy_says_what_to_train(tmp_path):
@@ -329,8 +344,13 @@ def test_a_take_over_blends_the_two_policies_actions_for_its_first_steps():
     assert not timestep.last()
 
 
-def test_a_stalled_turn_is_handed_to_the_other_axis_to_regrasp():
-  env, _, sequencer, timestep = _both_sphere_policies(2, 'object')
+@pytest.mark.parametrize('regrasp_axes', [('z', 'x'), ('x',)])
+def test_a_stalled_turn_is_handed_to_the_other_axis_to_regrasp(regrasp_axes):
+  """...where its axis is one of `regrasp_axes`; otherwise it goes on."""
+  env, actors, _, timestep = _both_sphere_policies(2, 'object')
+  sequencer = sequencer_module.Sequencer(actors, dict(z=1.0, x=1.5), 'object',
+                                         regrasp_axes=regrasp_axes)
+  sequencer.observe_first(timestep)
   sequencer.turns = [['z', 20.0]]
 
   def step(frozen=None):
@@ -352,9 +372,12 @@ def test_a_stalled_turn_is_handed_to_the_other_axis_to_regrasp():
   for _ in range(sequencer_module.STALL_STEPS):
     assert sequencer.stalls == 0
     timestep = step(frozen)
-  assert sequencer.stalls == 1
-  assert sequencer.turns[0] == ['x', sequencer_module.NUDGE_RAD]
-  assert sequencer.turns[1][0] == 'z'
+  if 'z' in regrasp_axes:
+    assert sequencer.stalls == 1
+    assert sequencer.turns[0] == ['x', sequencer_module.NUDGE_RAD]
+    assert sequencer.turns[1][0] == 'z'
+  else:  # The stalled gait goes on.
+    assert sequencer.stalls == 0 and [axis for axis, _ in sequencer.turns] == ['z']
 
 
 def test_a_mirrored_policy_makes_a_turn_about_minus_z():
