@@ -25,7 +25,8 @@ with the old one's, from a fifth of it to four fifths, which drops the object
 less than a switch at once (docs/lab.md, "blended take-overs"). With the
 object's pose it also sees a turn stall, the policy holding a grasp it cannot
 turn from, and has the other axis's policy turn 1 rad to regrasp before it
-plans again (docs/lab.md, "stalled turns, with blended take-overs").
+plans again (docs/lab.md, "stalled turns, with blended take-overs"), for a
+stalled turn about each of `regrasp_axes` (the cube's stalled gait goes on).
 
 Given a `Lift`, with the object's pose it sees an object that has sunk in the grasp,
 from which a take-over most often drops it: then, before the switch, every
