@@ -5,9 +5,11 @@ export MUJOCO_GL ?= osmesa
 
 .PHONY: train render test benchmark grasp-report scripted-gait fig6 fig7 fig8 fig9
 
-$(VENV)/.installed: setup.cfg constraints.txt
-	dpkg -s libosmesa6 >/dev/null 2>&1 || \
-	  (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq libosmesa6)
+# OSMesa renders the videos; a C compiler and Python's headers build dmgait/_control_step.c.
+$(VENV)/.installed: setup.cfg setup.py constraints.txt dmgait/_control_step.c
+	dpkg -s libosmesa6 >/dev/null 2>&1 && command -v cc >/dev/null && \
+	  python3 -c 'import os, sysconfig; assert os.path.exists(sysconfig.get_path("include") + "/Python.h")' || \
+	  (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq libosmesa6 gcc python3-dev)
 	test -x $(PYTHON) || python3 -m venv $(VENV)
 	$(PYTHON) -m pip install -q --upgrade pip
 	$(PYTHON) -m pip install -q -c constraints.txt -e '.[agents,dev]'

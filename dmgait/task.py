@@ -253,8 +253,7 @@ class Gait(composer.Task):
     self._monitor.after_compile(physics)
     # Observables are evaluated once at compile time, before any state is read.
     self._set_state(grasp.GraspState.empty(len(self._hand.fingertips)))
-    ctrlrange = physics.bind(self._hand.actuators).ctrlrange
-    self._ctrl_low, self._ctrl_high = ctrlrange[:, 0].tolist(), ctrlrange[:, 1].tolist()
+    self._action_shape = (len(self._hand.actuators),)
     self._initializer.after_compile(physics, self._monitor)
 
   def initialize_episode(self, physics, random_state):
@@ -264,19 +263,11 @@ class Gait(composer.Task):
 
   def before_step(self, physics, action, random_state):
     action = np.asarray(action, dtype=np.float64)
-    if action.shape != (len(self._ctrl_low),):
+    if action.shape != self._action_shape:
       raise ValueError(f'Action has shape {action.shape}; expected '
-                       f'({len(self._ctrl_low)},), one set-point change per joint.')
-    # Fifteen numbers: Python floats cost less than numpy calls here, right
-    # after the physics, when numpy's machinery is out of the caches.
-    setpoints = []
-    for a, q, low, high in zip(action.tolist(), self._hand.joint_setpoints(physics).tolist(),
-                               self._ctrl_low, self._ctrl_high):
-      if not math.isfinite(a):
-        raise ValueError(f'Action must be finite; got {action}.')
-      q += self._action_scale * (-1.0 if a < -1.0 else 1.0 if a > 1.0 else a)
-      setpoints.append(low if q < low else high if q > high else q)
-    self._hand.set_joint_setpoints(physics, setpoints)
+                       f'{self._action_shape}, one set-point change per joint.')
+    if not self._hand.move_joint_setpoints(physics, action, self._action_scale):
+      raise ValueError(f'Action must be finite; got {action}.')
     if self._perturbation_force and physics.time() >= self._next_perturbation:
       direction = random_state.normal(size=3)
       direction /= np.linalg.norm(direction)

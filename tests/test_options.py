@@ -62,8 +62,27 @@ def env(make_env):
     (np.r_[np.zeros(14), np.inf], 'Action must be finite'),
 ])
 def test_bad_actions_are_refused(env, action, message):
+  before = env.task.hand.joint_setpoints(env.physics)
   with pytest.raises(ValueError, match=message):
     env.step(action)
+  np.testing.assert_array_equal(env.task.hand.joint_setpoints(env.physics), before)
+
+
+@pytest.mark.parametrize('make_action', [
+    lambda a: a.tolist(),
+    lambda a: np.repeat(a, 2)[::2],  # A strided view.
+    lambda a: a[::-1].copy()[::-1],  # Negative strides.
+    lambda a: a.astype(np.float32),
+])
+def test_any_array_like_action_moves_setpoints_as_its_float64_array(make_env, make_action):
+  action = np.linspace(-1.5, 1.5, 15)  # Some beyond the limits of 1.
+  setpoints = []
+  for act in (np.array(make_action(action), dtype=np.float64), make_action(action)):
+    env = make_env('gait_sphere_z')
+    env.reset()
+    env.step(act)
+    setpoints.append(env.task.hand.joint_setpoints(env.physics))
+  np.testing.assert_array_equal(setpoints[1], setpoints[0])
 
 
 def test_action_moves_setpoints_by_the_scale(env):
