@@ -119,7 +119,6 @@ class Hand(composer.Entity):
     self._actuator_index = _as_slice(actuators.element_id)
     if not isinstance(self._actuator_index, slice):
       raise ValueError('The hand\'s actuators must be adjacent in the model.')
-    self._actuator_start = self._actuator_index.start
     self._ctrl_low, self._ctrl_high = (np.ascontiguousarray(actuators.ctrlrange[:, i])
                                        for i in (0, 1))
     self._touch.after_compile(
@@ -148,8 +147,9 @@ class Hand(composer.Entity):
     The set-points stay within the actuators' control ranges. Returns False,
     and moves none, when an action is not finite.
     """
-    return _control_step.move_setpoints(action, physics.data.ptr.ctrl, self._actuator_start,
-                                        self._ctrl_low, self._ctrl_high, scale)
+    return _control_step.move_setpoints(
+        action, physics.data.ptr.ctrl, self._actuator_index.start,
+        self._ctrl_low, self._ctrl_high, scale)
 
 
 class HandObservables(composer.Observables):
