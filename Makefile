@@ -3,13 +3,12 @@ VENV := .venv
 PYTHON := $(VENV)/bin/python
 export MUJOCO_GL ?= osmesa
 
-.PHONY: train render test benchmark grasp-report scripted-gait fig6 fig7 fig8 fig9
+.PHONY: train render test benchmark grasp-report scripted-gait fig6 fig7 fig8 fig9 reorientation
 
-# OSMesa renders the videos; a C compiler and Python's headers build dmgait/_control_step.c.
-$(VENV)/.installed: setup.cfg setup.py constraints.txt dmgait/_control_step.c
-	dpkg -s libosmesa6 >/dev/null 2>&1 && command -v cc >/dev/null && \
-	  python3 -c 'import os, sysconfig; assert os.path.exists(sysconfig.get_path("include") + "/Python.h")' || \
-	  (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq libosmesa6 gcc python3-dev)
+# OSMesa renders the videos.
+$(VENV)/.installed: setup.cfg pyproject.toml constraints.txt
+	dpkg -s libosmesa6 >/dev/null 2>&1 || \
+	  (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq libosmesa6)
 	test -x $(PYTHON) || python3 -m venv $(VENV)
 	$(PYTHON) -m pip install -q --upgrade pip
 	$(PYTHON) -m pip install -q -c constraints.txt -e '.[agents,dev]'
@@ -24,8 +23,9 @@ render: $(VENV)/.installed
 	mkdir -p runs/videos
 	$(PYTHON) -m dmgait.render gait_cube_z --out runs/videos/gait_cube_z.mp4
 
+# Two test processes: the two cores.
 test: $(VENV)/.installed
-	$(PYTHON) -m pytest -q tests
+	$(PYTHON) -m pytest -q -n 2 tests
 
 benchmark: $(VENV)/.installed
 	$(PYTHON) -m dmgait.benchmark
@@ -36,7 +36,7 @@ grasp-report: $(VENV)/.installed
 scripted-gait: $(VENV)/.installed
 	$(PYTHON) -m dmgait.scripted_gait --task gait_sphere_z
 
-# The paper's Figs. 6-9 from the committed runs: runs/figures/figN.png and figN.json
-# (fig7 and fig8 evaluate the z-axis policies, fig6 and fig9 read the runs' metrics).
-fig6 fig7 fig8 fig9: $(VENV)/.installed
+# The paper's Figs. 6-9 and the re-orientation table from the committed runs, into
+# runs/figures/ (fig7 and fig8 evaluate the z-axis policies; the others read files).
+fig6 fig7 fig8 fig9 reorientation: $(VENV)/.installed
 	$(PYTHON) agents/figures.py $@

@@ -10,19 +10,15 @@ two numbers every iteration (`learner_mb`, `worker_mb`).
 """
 
 import os
-import pathlib
-import sys
 
-sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent.parent))
-
-# First: it sets the process's defaults for MuJoCo and JAX.
-from agents import cli  # pylint: disable=g-import-not-at-top,g-bad-import-order
+from agents import cli  # First: importing agents sets the process's defaults.
 from absl import app  # pylint: disable=g-import-not-at-top
 from absl import flags
 
 from agents.ppo import builder as builder_module
 from agents.ppo import cluster
 from agents.ppo import config as config_module
+from agents.ppo import loading
 from agents.ppo import fingers
 from agents.ppo import run_logs
 from dmgait import suite
@@ -32,18 +28,17 @@ _NUM_STEPS = flags.DEFINE_integer('num_steps', 1_000_000, 'Environment steps to 
 _NUM_WORKERS = flags.DEFINE_integer('num_workers', os.cpu_count(), 'Ray workers.')
 config_module.define_flags(finger_shared=None)
 
-_TASK_KWARGS = dict(drop_penalty=50.0)
 
 
 def main(argv):
   del argv  # Unused.
   try:
-    probe = suite.load('hand', _TASK.value, task_kwargs=_TASK_KWARGS)
+    probe = suite.load('hand', _TASK.value, task_kwargs=loading.TRAINING_TASK_KWARGS)
     config = config_module.from_flags(finger_shared=fingers.finger_shared_for(
         flags.FLAGS.finger_shared, probe.task.axis, _TASK.value))
     builder = builder_module.PPOBuilder(
-        config, builder_module.environment_sizes(probe, config), _TASK.value, _TASK_KWARGS,
-        0, _NUM_WORKERS.value)
+        config, builder_module.environment_sizes(probe, config), _TASK.value,
+        loading.TRAINING_TASK_KWARGS, 0, _NUM_WORKERS.value)
   except ValueError as e:
     cli.fail(e)
   probe.reset()

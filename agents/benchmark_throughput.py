@@ -20,16 +20,11 @@ work), to see what in the update costs what.
 """
 
 import os
-import pathlib
 import resource
 import statistics
-import sys
 import time
 
-sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent.parent))
-
-# First: it sets the process's defaults for MuJoCo and JAX.
-from agents import cli  # pylint: disable=g-import-not-at-top,g-bad-import-order
+from agents import cli  # First: importing agents sets the process's defaults.
 from absl import app  # pylint: disable=g-import-not-at-top
 from absl import flags
 import ray
@@ -37,6 +32,7 @@ import ray
 from agents.ppo import builder as builder_module
 from agents.ppo import cluster
 from agents.ppo import config as config_module
+from agents.ppo import loading
 from agents.ppo import fingers
 from dmgait import suite
 
@@ -48,12 +44,12 @@ _UPDATE_ONLY = flags.DEFINE_bool('update_only', False, 'Time only the learner\'s
 # PPO's flags, as in run_ppo.py: the update's cost grows with its passes and widths.
 config_module.define_flags(finger_shared=None)
 
-_TASK_KWARGS = dict(drop_penalty=50.0)
 
 
 def measure(num_workers, config, sizes):
   """Env steps/s, shares of wall time learning and not collecting, steps/s collecting, s per update."""
-  builder = builder_module.PPOBuilder(config, sizes, _TASK.value, _TASK_KWARGS, 0, num_workers)
+  builder = builder_module.PPOBuilder(config, sizes, _TASK.value, loading.TRAINING_TASK_KWARGS, 0,
+                                      num_workers)
   batches = builder.make_batches(lambda: learner)
   batches.workers = builder.make_workers()
   learner = builder.make_learner(batches)
@@ -79,7 +75,7 @@ def measure_update(config, sizes, num_workers):
   import jax  # pylint: disable=g-import-not-at-top
   import numpy as np  # pylint: disable=g-import-not-at-top
   learner = learning.PPOLearner(
-      builder_module.PPOBuilder(config, sizes, _TASK.value, _TASK_KWARGS, 0,
+      builder_module.PPOBuilder(config, sizes, _TASK.value, loading.TRAINING_TASK_KWARGS, 0,
                                 num_workers).make_networks(),
       config, sizes.observation, 0, iter(()), policy_input_size=sizes.policy)
   size = num_workers * config.unroll_length
@@ -105,7 +101,8 @@ def measure_update(config, sizes, num_workers):
 def main(argv):
   del argv  # Unused.
   try:
-    probe = suite.load('hand', _TASK.value, task_kwargs=dict(_TASK_KWARGS, init='fixed'))
+    probe = suite.load('hand', _TASK.value,
+                       task_kwargs=loading.training_task_kwargs(dict(init='fixed')))
     config = config_module.from_flags(finger_shared=fingers.finger_shared_for(
         flags.FLAGS.finger_shared, probe.task.axis, _TASK.value))
     for num_workers in (1, 2):

@@ -1,19 +1,21 @@
-"""What the commands in agents/ share: the process's defaults, and one-line errors.
+"""What the commands in agents/ share: one-line errors, and task options from a flag."""
 
-A command imports this first, before anything loads MuJoCo's renderer or JAX,
-so that the defaults reach them: OSMesa rendering, and one XLA thread per
-process, since the Ray workers own the cores.
-"""
-
-import os
+import json
 import sys
-
-os.environ.setdefault('MUJOCO_GL', 'osmesa')
-os.environ.setdefault('XLA_FLAGS', '--xla_cpu_multi_thread_eigen=false '
-                      'intra_op_parallelism_threads=1')
 
 
 def fail(message):
   """A one-line error and exit status 2, not a traceback."""
   print(f'error: {message}', file=sys.stderr)
   sys.exit(2)
+
+
+def task_kwargs(text, flag='--task_kwargs'):
+  """The JSON object of task options in a flag's `text`; a one-line error if it is not one."""
+  try:
+    value = json.loads(text)
+  except ValueError as e:
+    fail(f'{flag} must be a JSON object of task options, e.g. \'{{"init": "fixed"}}\' ({e})')
+  if not isinstance(value, dict):
+    fail(f'{flag} must be a JSON object of task options, got {text}')
+  return value

@@ -13,13 +13,8 @@ elsewhere on it: what a gait does and an in-grasp twist does not).
 """
 
 import json
-import pathlib
-import sys
 
-sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent.parent))
-
-# First: it sets the process's defaults for MuJoCo and JAX.
-from agents import cli  # pylint: disable=g-import-not-at-top,g-bad-import-order
+from agents import cli  # First: importing agents sets the process's defaults.
 from absl import app  # pylint: disable=g-import-not-at-top
 from absl import flags
 import numpy as np
@@ -35,28 +30,11 @@ _TASK = flags.DEFINE_string('task', None, 'Evaluate on another task (object or a
 _EPISODES = flags.DEFINE_integer('episodes', 20, 'Episodes to run.')
 _SEED = flags.DEFINE_integer('seed', 1000, 'Seed of the evaluation episodes.')
 _INIT = flags.DEFINE_enum('init', None, ['sgs', 'fixed'], 'Initial states; default the run\'s.')
-_SGS_SECTOR = flags.DEFINE_float('sgs_sector', None, 'Width (degrees) of each finger\'s SGS sector; default the run\'s.')
-_NOISE = flags.DEFINE_list('noise', [], 'Observation noise, e.g. q=0.05,c=0.005,t_n=0.25.')
-_PERTURBATION_FORCE = flags.DEFINE_float('perturbation_force', 0.0, 'Random force on the object (N).')
-_PERTURBATION_RATE = flags.DEFINE_float('perturbation_rate', 10.0, 'How often the force is redrawn (Hz).')
+_TASK_KWARGS = flags.DEFINE_string('task_kwargs', '{}', 'Task options over the run\'s, as suite.load\'s task_kwargs in JSON, e.g. \'{"noise": {"q": 0.05}, "perturbation_force": 1.0}\'.')
 _JSON = flags.DEFINE_bool('json', False, 'Print one JSON object instead of a table.')
 _VIDEO = flags.DEFINE_string('video', None, 'Write the first episode as an mp4 here.')
 _VIDEO_SECONDS = flags.DEFINE_float('video_seconds', 30.0, 'Longest video, in simulated seconds.')
 _CAMERA = flags.DEFINE_enum('camera', 'close', list(frames.CAMERAS), 'Camera of the video; the task\'s axis is drawn in.')
-
-
-
-def parse_noise(items):
-  noise = {}
-  for item in items:
-    key, sep, value = item.partition('=')
-    try:
-      noise[key] = float(value)
-    except ValueError:
-      cli.fail(f'--noise takes key=value pairs such as q=0.05, got {item!r}')
-    if not sep:
-      cli.fail(f'--noise takes key=value pairs such as q=0.05, got {item!r}')
-  return noise
 
 
 def main(argv):
@@ -66,10 +44,9 @@ def main(argv):
   try:
     result, frames = evaluation.evaluate_run(
         _RUN.value, _EPISODES.value, _SEED.value, task=_TASK.value,
-        checkpoint=_CHECKPOINT.value, init=_INIT.value, sgs_sector_deg=_SGS_SECTOR.value,
+        checkpoint=_CHECKPOINT.value, init=_INIT.value,
         video_seconds=_VIDEO_SECONDS.value if _VIDEO.value else 0.0, camera=_CAMERA.value,
-        noise=parse_noise(_NOISE.value), perturbation_force=_PERTURBATION_FORCE.value,
-        perturbation_rate=_PERTURBATION_RATE.value)
+        **cli.task_kwargs(_TASK_KWARGS.value))
   except (checkpoints.CheckpointError, ValueError) as e:
     cli.fail(e)
   if _VIDEO.value:

@@ -1,12 +1,12 @@
 """The paper's figures, regenerated from the committed runs.
 
-    python agents/figures.py fig6|fig7|fig8|fig9
+    python agents/figures.py fig6|fig7|fig8|fig9|reorientation
 
 fig6: learning curves of the axis policies, as the paper's Fig. 6: episode
 return (top) and radians turned per episode (bottom) against environment
 steps, one column per axis (z: finger-gaiting, x: finger-pivoting), one colour
 per object, Stable Grasp Sampling solid and the fixed initial grasp dashed.
-It reads `runs/<task>/metrics.csv` and `runs/<task>_fixed/metrics.csv` for
+It reads `runs/<task>/metrics.csv` and `runs/fixed/<task>/metrics.csv` for
 every task of those axes that has them, and writes `runs/figures/fig6.png` and
 `fig6.json`: per run, the steps at which the smoothed training rotation first
 passed the click (`run_logs.click_threshold` of its training episodes: a turn
@@ -14,17 +14,17 @@ per 30 s, at least half a turn) beside the paper's, the final return and
 radians (the mean of the last 5 % of iterations), the loop's wall-clock, the
 run's `evaluation.json` where it has one, and how many seeds of its settings
 were tried and found the skill (`seeds_of`). It prints them as the results
-table of docs/results.md. A run started from another's policy (`run_ppo.py
+results table. A run started from another's policy (`run_ppo.py
 --init_from`) counts the other's steps too, and theirs in turn: its curve
 starts where they end.
 
 fig7: robustness, as the paper's Fig. 7: the z-axis policies of the cube and
-the sphere (`runs/gait_{cube,sphere}_z`, and `..._no_qd` trained without q_d)
+the sphere (`runs/gait_{cube,sphere}_z`, and `runs/no_qd/...` trained without q_d)
 evaluated under white noise on q, c and t_n and a random force on the object,
 `--levels` levels from none to the paper's largest, `--episodes` a level.
 
 fig8: transfer, as the paper's Fig. 8: every z-axis policy
-(`runs/gait_<object>_z`, and `..._no_qd`) on every object; the transfer score
+(`runs/gait_<object>_z`, and `runs/no_qd/gait_<object>_z`) on every object; the transfer score
 R_ij / R_ii (mean return of the policy of object i on object j over its own),
 and the median radians.
 
@@ -32,7 +32,8 @@ fig9: the observation ablations, as the paper's Fig. 9: the learning curves of
 `runs/ablations/<n>/` for the paper's twelve observation sets on the cube
 (`studies.ABLATIONS`), with the steps to the click and the final radians.
 
-Each writes `runs/figures/figN.png` and `figN.json` and prints a table.
+Each writes `runs/figures/figN.png` and `figN.json` and prints a table;
+reorientation prints the re-orientation table (`reorientation`).
 """
 
 import io
@@ -40,12 +41,8 @@ import json
 import math
 import os
 import pathlib
-import sys
 
-sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent.parent))
-
-# First: it sets the process's defaults for MuJoCo and JAX.
-from agents import cli  # pylint: disable=g-import-not-at-top,g-bad-import-order
+from agents import cli  # First: importing agents sets the process's defaults.
 from absl import app  # pylint: disable=g-import-not-at-top
 from absl import flags
 
@@ -70,10 +67,10 @@ PAPER_CLICK_M = dict(
 # What the results table takes from a run's evaluation.json (agents/evaluate.py --json).
 _EVALUATION_KEYS = ('episodes', 'rotation_rad_median', 'rotation_rad_mean',
                     'rotation_fingertips_rad_median', 'drop_rate', 'regrasps_median')
-_INITS = (('', 'SGS', '-'), ('_fixed', 'fixed', '--'))
+_INITS = (('', 'SGS', '-'), ('fixed/', 'fixed', '--'))
 # What a seed must do to have found its axis's skill: the median radians per
 # 30 s of its evaluation.json (a turn about z, half a turn about x), with at
-# most this share of episodes dropped (issue 25's targets).
+# most this share of episodes dropped.
 FOUND_RAD = dict(z=2 * math.pi, x=math.pi)
 FOUND_DROPS = 0.2
 
@@ -136,8 +133,8 @@ def fig6(runs, out):
     top, bottom = panels[0][column], panels[1][column]
     clicks = set()  # The click thresholds of this axis's runs.
     for shape in objects.SHAPES:
-      for suffix, label, style in _INITS:
-        name = f'gait_{shape}_{axis}{suffix}'
+      for prefix, label, style in _INITS:
+        name = f'{prefix}gait_{shape}_{axis}'
         path = pathlib.Path(runs) / name / 'metrics.csv'
         if not path.is_file():
           continue
@@ -150,10 +147,10 @@ def fig6(runs, out):
           numbers[name] = summary(rows, episode_seconds(settings), offset)
           numbers[name].update(
               wall_clock_s=float(rows[-1]['wall_time_s']),
-              paper_click_steps_m=None if suffix else PAPER_CLICK_M[axis][shape],
+              paper_click_steps_m=None if prefix else PAPER_CLICK_M[axis][shape],
               init_from=started_from,
               evaluation=_evaluation(path.parent),
-              seeds=seeds_of(runs, settings, axis))
+              seeds=seeds_of(runs, path.parent, settings, axis))
           clicks.add(numbers[name]['click_rad'])
           start = f', from {started_from}\'s' if source else ''
           for panel, key in ((top, 'episode_return'), (bottom, 'rotation_rad')):
@@ -174,7 +171,7 @@ def fig6(runs, out):
       if any(not line.get_label().startswith('_') for line in panel.lines):
         panel.legend(fontsize=8, loc='upper left')
   if not numbers:
-    cli.fail(f'no axis-policy runs in {runs}: expected runs/gait_<object>_<z|x>[_fixed]/metrics.csv')
+    cli.fail(f'no axis-policy runs in {runs}: expected runs/[fixed/]gait_<object>_<z|x>/metrics.csv')
   _save(figure, numbers, out, 'fig6')
   return numbers
 
@@ -206,16 +203,17 @@ def steps_before(settings, runs):
   return source['env_steps'] + steps_before(before, runs)
 
 
-def seeds_of(runs, settings, axis):
-  """The seeds of the runs in `runs` trained with `settings` but for the seed.
+def seeds_of(runs, run, settings, axis):
+  """The seeds trained with `run`'s `settings` but for the seed: its own, and `runs/seeds/`'s.
 
-  Runs are looked for one and two levels down (`runs/<name>/`,
-  `runs/<study>/seed_<n>/`). Returns {'tried': seeds, 'found': the seeds whose
-  evaluation.json meets `FOUND_RAD` and `FOUND_DROPS`}.
+  A task's seeds live in `runs/seeds/<task>/seed_<n>/`. Returns {'tried':
+  seeds, 'found': the seeds whose evaluation.json meets `FOUND_RAD` and
+  `FOUND_DROPS`}.
   """
   key = lambda s: json.dumps({k: v for k, v in s.items() if k != 'seed'}, sort_keys=True)
   tried, found = set(), set()
-  for path in [*pathlib.Path(runs).glob('*/config.json'), *pathlib.Path(runs).glob('*/*/config.json')]:
+  for path in [pathlib.Path(run) / 'config.json',
+               *(pathlib.Path(runs) / 'seeds' / settings['task']).glob('*/config.json')]:
     try:
       other = json.loads(path.read_text())
     except (OSError, ValueError):
@@ -245,7 +243,7 @@ def _millions(steps):
 
 
 def results_table(numbers):
-  """fig6's numbers as the markdown table of docs/results.md, a line a run."""
+  """fig6's numbers as a markdown table, a line a run."""
   lines = ['| run | steps | click at (paper) | median / mean rad per 30 s | by fingertips | '
            'drops | regrasps | seeds that found it | loop wall-clock |',
            '|---|---|---|---|---|---|---|---|---|']
@@ -267,7 +265,7 @@ def results_table(numbers):
   return '\n'.join(lines)
 
 
-_FEEDBACK = (('', 'all feedback'), ('_no_qd', 'without q_d'))
+_FEEDBACK = (('', 'all feedback'), ('no_qd/', 'without q_d'))
 
 
 def _runs_of(runs, names):
@@ -277,11 +275,11 @@ def _runs_of(runs, names):
 
 def fig7(runs, out, levels, episodes, seed, processes):
   """Evaluates and draws Fig. 7 for the cube's and the sphere's z-axis runs; returns its numbers."""
-  names = _runs_of(runs, [f'gait_{shape}_z{suffix}' for shape in ('cube', 'sphere')
-                          for suffix, _ in _FEEDBACK])
+  names = _runs_of(runs, [f'{prefix}gait_{shape}_z' for shape in ('cube', 'sphere')
+                          for prefix, _ in _FEEDBACK])
   if not names:
     cli.fail(f'no z-axis runs of the cube or the sphere in {runs}: expected '
-             'gait_cube_z, gait_sphere_z (and gait_<object>_z_no_qd)')
+             'gait_cube_z, gait_sphere_z (and no_qd/gait_<object>_z)')
   if levels < 2:
     cli.fail(f'--levels must be at least 2 (none and the largest), got {levels}')
   by_path = studies.robustness([str(pathlib.Path(runs) / n) for n in names], levels,
@@ -320,11 +318,11 @@ def fig8(runs, out, episodes, seed, processes):
   """Evaluates and draws Fig. 8: every z-axis policy on every object; returns its numbers."""
   tasks = [f'gait_{shape}_z' for shape in objects.SHAPES]
   numbers = dict(episodes=episodes, seed=seed, objects=list(objects.SHAPES), sets={})
-  for suffix, label in _FEEDBACK:
-    names = _runs_of(runs, [f'{task}{suffix}' for task in tasks])
+  for prefix, label in _FEEDBACK:
+    names = _runs_of(runs, [f'{prefix}{task}' for task in tasks])
     results = studies.transfer([str(pathlib.Path(runs) / n) for n in names], tasks,
                                episodes, seed, processes)
-    by_object = dict(zip([n[len('gait_'):-len(f'_z{suffix}')] for n in names], results.values()))
+    by_object = dict(zip([n[len(f'{prefix}gait_'):-len('_z')] for n in names], results.values()))
     returns, radians, scores = [], [], []
     for shape, task in zip(objects.SHAPES, tasks):
       row = by_object.get(shape)
@@ -335,7 +333,7 @@ def fig8(runs, out, episodes, seed, processes):
     numbers['sets'][label] = dict(runs=names, returns=returns, radians=radians,
                                   transfer_scores=scores)
   if not any(s['runs'] for s in numbers['sets'].values()):
-    cli.fail(f'no z-axis runs in {runs}: expected gait_<object>_z (and gait_<object>_z_no_qd)')
+    cli.fail(f'no z-axis runs in {runs}: expected gait_<object>_z (and no_qd/gait_<object>_z)')
   pyplot = _pyplot()
   figure, panels = pyplot.subplots(2, len(_FEEDBACK), figsize=(11, 9.5), squeeze=False)
   for column, (_, label) in enumerate(_FEEDBACK):
@@ -369,28 +367,32 @@ def fig8(runs, out, episodes, seed, processes):
 
 
 def _ablation(runs, number):
-  """Ablation `number`'s trained stages: (task, rows, settings, offset) each, checked."""
+  """Ablation `number`'s trained stages: (task, rows, settings, offset) each, first to last.
+
+  The stages are read back from the last one trained, each from the run its
+  config.json says it started from (`init_from`).
+  """
+  stage_dirs = [studies.ablation_run(number)] + [
+      r for r, _, _ in studies.ablation_runs(number)[-2::-1]]
+  run = next((pathlib.Path(runs) / d for d in stage_dirs
+              if (pathlib.Path(runs) / d / 'metrics.csv').is_file()), None)
   stages = []
-  for name, task, _ in studies.ablation_runs(number):
-    run = pathlib.Path(runs) / name
-    if not (run / 'metrics.csv').is_file():
-      break
+  while run is not None:
     try:
       settings = json.loads((run / 'config.json').read_text())
       rows = run_logs.read(run / 'metrics.csv')
-      trained, source = tuple(settings['observations']), settings.get('init_from')
-      if settings['task'] != task:
-        cli.fail(f'{run} trained on {settings["task"]}, but this stage of ablation #{number} '
-                 f'is {task}')
+      trained, source = settings['task_kwargs']['observations'], settings.get('init_from')
     except (OSError, KeyError, ValueError) as e:
       cli.fail(f'{run} is not a run of run_ppo.py ({e})')
     if set(trained) != set(studies.ABLATIONS[number]):
       cli.fail(f'{run} trained with observations {",".join(trained)}, but ablation #{number} '
                f'is {",".join(studies.ABLATIONS[number])}')
-    if stages and (source or {}).get('task') != stages[-1][0]:
-      cli.fail(f'{run} did not start from the {stages[-1][0]} stage before it '
-               f'(--init_from runs/{studies.ablation_runs(number)[len(stages) - 1][0]})')
-    stages.append((task, rows, settings, steps_before(settings, runs)))
+    stages.insert(0, (settings['task'], rows, settings, steps_before(settings, runs)))
+    run = source and pathlib.Path(runs).parent / source['run']
+  tasks = [task for task, _ in studies.ABLATION_STAGES]
+  if [task for task, _, _, _ in stages] != tasks[:len(stages)]:
+    cli.fail(f'ablation #{number}\'s stages trained on {[t for t, _, _, _ in stages]}, but its '
+             f'stages are {tasks}')
   return stages
 
 
@@ -459,8 +461,57 @@ def fig9(runs, out):
   return numbers
 
 
+def reorientation(runs, out):
+  """The re-orientation table: each object's pair, its evaluation, and its sets of targets.
+
+  Reads `runs/reorient/<object>/`: pair.json, evaluation.json (50 targets of
+  seed 2000, both sensings) and targets/seed_<s>.json (100 targets each, the
+  object's pose); writes `reorientation.json`.
+  """
+  numbers = {}
+  for shape in objects.SHAPES:
+    home = pathlib.Path(runs) / 'reorient' / shape
+    if not (home / 'evaluation.json').is_file():
+      continue
+    try:
+      evaluation = json.loads((home / 'evaluation.json').read_text())
+      sets = [json.loads(p.read_text())['sensing']['object']
+              for p in sorted((home / 'targets').glob('seed_*.json'))]
+    except (OSError, ValueError, KeyError) as e:
+      cli.fail(f'{home} does not hold re-orientation results of agents/reorient.py ({e})')
+    targets = sum(r['episodes'] for r in sets)
+    numbers[shape] = dict(
+        runs=evaluation['runs'], **{sensing: {k: r[k] for k in (
+            'episodes', 'success_rate', 'drop_rate', 'seconds_to_success_median',
+            'predicted_seconds_median')} for sensing, r in evaluation['sensing'].items()},
+        targets=dict(episodes=targets, success_rate=targets and sum(
+            r['success_rate'] * r['episodes'] for r in sets) / targets, drop_rate=targets and sum(
+                r['drop_rate'] * r['episodes'] for r in sets) / targets))
+  if not numbers:
+    cli.fail(f'no re-orientation results in {runs}/reorient: make them with '
+             'python agents/reorient.py --object <object> --json')
+  atomic.write_bytes(pathlib.Path(out) / 'reorientation.json',
+                     json.dumps(numbers, indent=2).encode())
+  print('| object | z, x policies | object sensing: success, drops, s to success (plan) | '
+        'hand sensing: success, drops | more targets (object sensing): n, success, drops |')
+  print('|---|---|---|---|---|')
+  for shape, n in numbers.items():
+    cells = []
+    for sensing in ('object', 'hand'):
+      r = n.get(sensing)
+      cells.append('–' if r is None else f'{r["success_rate"]:.0%}, {r["drop_rate"]:.0%}' + (
+          f', {r["seconds_to_success_median"]:.1f} s ({r["predicted_seconds_median"]:.1f} s)'
+          if sensing == 'object' and r['seconds_to_success_median'] else ''))
+    t = n['targets']
+    more = (f'{t["episodes"]:,}, {t["success_rate"]:.1%}, {t["drop_rate"]:.1%}'
+            if t['episodes'] else '–')
+    print(f'| {shape} | `{n["runs"]["z"]}`, `{n["runs"].get("x", "–")}` | {cells[0]} | '
+          f'{cells[1]} | {more} |')
+  return numbers
+
+
 def main(argv):
-  commands = ('fig6', 'fig7', 'fig8', 'fig9')
+  commands = ('fig6', 'fig7', 'fig8', 'fig9', 'reorientation')
   if len(argv) != 2 or argv[1] not in commands:
     cli.fail(f'usage: python agents/figures.py {"|".join(commands)}')
   name = argv[1]
@@ -470,8 +521,12 @@ def main(argv):
     fig7(_RUNS.value, _OUT.value, _LEVELS.value, _EPISODES.value, _SEED.value, _PROCESSES.value)
   elif name == 'fig8':
     fig8(_RUNS.value, _OUT.value, _EPISODES.value, _SEED.value, _PROCESSES.value)
-  else:
+  elif name == 'fig9':
     fig9(_RUNS.value, _OUT.value)
+  else:
+    reorientation(_RUNS.value, _OUT.value)
+    print(f'wrote {_OUT.value}/reorientation.json')
+    return
   print(f'wrote {_OUT.value}/{name}.png and {name}.json')
 
 

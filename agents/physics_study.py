@@ -1,6 +1,6 @@
 """The physics-step study: what a longer MuJoCo step saves, and what it costs the task.
 
-    python agents/physics_study.py --out runs/physics_study/study.json
+    python agents/physics_study.py --out runs/figures/physics_study.json
 
 For each --setting (fields of `dmgait.task.PhysicsOptions`, such as
 `timestep=0.01,cone=pyramidal`), all in one process so that the speeds compare:
@@ -19,14 +19,9 @@ For each --setting (fields of `dmgait.task.PhysicsOptions`, such as
 """
 
 import json
-import pathlib
 import statistics
-import sys
 
-sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent.parent))
-
-# First: it sets the process's defaults for MuJoCo and JAX.
-from agents import cli  # pylint: disable=g-import-not-at-top,g-bad-import-order
+from agents import cli  # First: importing agents sets the process's defaults.
 from absl import app  # pylint: disable=g-import-not-at-top
 from absl import flags
 import numpy as np
@@ -118,7 +113,7 @@ def touch(options):
 def policy(options, run_settings):
   """The run's greedy policy over `--episodes` SGS episodes at this setting."""
   kwargs = dict(physics=options)
-  if run_settings['init'] == 'sgs':
+  if run_settings['task_kwargs']['init'] == 'sgs':
     kwargs['bank_size'] = _BANK_SIZE.value
   result, _ = evaluation.evaluate_run(_RUN.value, _EPISODES.value, 1000, **kwargs)
   return {k: result[k] for k in ('rotation_rad_median', 'rotation_rad_mean', 'drop_rate',

@@ -2,29 +2,19 @@
 
     python agents/reorient.py --object cube --episodes 50
 
-Runs `agents/sequencer.py` on `reorient_<object>` with the trained policies
-`runs/gait_<object>_z` and `runs/gait_<object>_x` (for the sphere's and the
-cube's pairs, the runs `sequencer.default_run` names) and their measured
-rates (median radians per 30 s in each run's `evaluation.json`), and with
-`--mirrored` their mirror images, about -z and -x; with `--lift` an object
-that has sunk in the grasp is carried back up before each switch of axis;
-`--regrasp_axes` names the axes whose stalled turns the other axis regrasps.
-Each defaults to the object's own (`sequencer.default_options`: for the cube
-mirrored, lifted, and its stalled gait goes on; for the others one way, no
-lifts, every stall regrasped).
-For each sensing (the object's pose, or the hand's own) it prints the success rate within the
-task's 60 s, the time to success against the plan's time at those rates, the
-drops (and which policy was acting), and the final orientation error.
+Runs `agents/sequencer.py` on `reorient_<object>` with the pair of axis
+policies and the options of `runs/reorient/<object>/pair.json`, each flag
+below overriding its entry, at the rates measured in each run's
+`evaluation.json` (median radians per 30 s). For each sensing (the object's
+pose, or the hand's own) it prints the success rate within the task's 60 s,
+the time to success against the plan's time at those rates, the drops (and
+which policy was acting), and the final orientation error.
 """
 
 import json
 import pathlib
-import sys
 
-sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent.parent))
-
-# First: it sets the process's defaults for MuJoCo and JAX.
-from agents import cli  # pylint: disable=g-import-not-at-top,g-bad-import-order
+from agents import cli  # First: importing agents sets the process's defaults.
 from absl import app  # pylint: disable=g-import-not-at-top
 from absl import flags
 import numpy as np
@@ -41,11 +31,11 @@ _OBJECT = flags.DEFINE_enum('object', 'sphere', list(objects.SHAPES), 'The objec
 _EPISODES = flags.DEFINE_integer('episodes', 50, 'Episodes per sensing.')
 _TARGETS = flags.DEFINE_enum('targets', 'uniform', list(reorientation.TARGETS), 'Target orientations: uniform over rotations, at least 90 degrees away (far), or about z alone.')
 _SENSING = flags.DEFINE_list('sensing', list(sequencer_module.SENSING), 'What tells a turn is made: the object\'s pose (object) or the hand\'s own sensing (hand); each is reported.')
-_Z_RUN = flags.DEFINE_string('z_run', None, 'The z-axis gait policy\'s run; default sequencer.default_run: runs/gait_<object>_z, for the sphere and the cube the runs chosen for re-orientation.')
-_X_RUN = flags.DEFINE_string('x_run', None, 'The x-axis pivoting policy\'s run; default sequencer.default_run: runs/gait_<object>_x, for the sphere and the cube the runs chosen for re-orientation.')
-_MIRRORED = flags.DEFINE_bool('mirrored', None, 'Also run each policy\'s mirror image (dmgait/mirror.py), which turns about the opposite axis, so that every turn can go the shorter way round; default sequencer.default_options: on for the cube only.')
-_LIFT = flags.DEFINE_bool('lift', None, 'With the object\'s pose: before each switch of axis, first carry an object that has sunk in the grasp back up to the grasp centre\'s height (sequencer.Lift); default sequencer.default_options: on for the cube only.')
-_REGRASP_AXES = flags.DEFINE_list('regrasp_axes', None, 'With the object\'s pose: the axes (of z and x) whose stalled turns are handed to the other axis\'s policy to regrasp; a stalled turn about another goes on; default sequencer.default_options: both, for the cube x alone.')
+_Z_RUN = flags.DEFINE_string('z_run', None, 'The z-axis gait policy\'s run; default the pair\'s (runs/reorient/<object>/pair.json).')
+_X_RUN = flags.DEFINE_string('x_run', None, 'The x-axis pivoting policy\'s run; default the pair\'s.')
+_MIRRORED = flags.DEFINE_bool('mirrored', None, 'Also run each policy\'s mirror image (dmgait/mirror.py), which turns about the opposite axis, so that every turn can go the shorter way round; default the pair\'s.')
+_LIFT = flags.DEFINE_bool('lift', None, 'With the object\'s pose: before each switch of axis, first carry an object that has sunk in the grasp back up to the grasp centre\'s height (sequencer.Lift); default the pair\'s.')
+_REGRASP_AXES = flags.DEFINE_list('regrasp_axes', None, 'With the object\'s pose: the axes (of z and x) whose stalled turns are handed to the other axis\'s policy to regrasp; a stalled turn about another goes on; default the pair\'s.')
 _INIT = flags.DEFINE_enum('init', 'sgs', ['sgs', 'fixed'], 'Initial grasps: Stable Grasp Sampling or the fixed grasp.')
 _SEED = flags.DEFINE_integer('seed', 2000, 'Seed of the episodes (the same targets for every sensing).')
 _VIDEO = flags.DEFINE_string('video', None, 'Write the first episode of the first sensing as an mp4 here.')
@@ -72,7 +62,7 @@ def load_runs(runs):
       cli.fail(f'{run} does not turn its object (median {evaluation["rotation_rad_median"]:.2f} '
                'rad per 30 s): it cannot make a turn')
   for key in _SHARED_SETTINGS:
-    values = {axis: s.get(key) for axis, s in settings.items()}
+    values = {axis: s['task_kwargs'][key] for axis, s in settings.items()}
     if len({json.dumps(v, sort_keys=True) for v in values.values()}) > 1:
       cli.fail(f'the axis policies were trained with different {key}: {values}')
   return policies, rates, settings['z']
@@ -130,64 +120,59 @@ def report(episodes, axes):
       final_error_rad_median=float(np.median([e['final_error_rad'] for e in episodes])))
 
 
-def main(argv):
-  del argv  # Unused.
-  shape = _OBJECT.value
-  unknown = set(_SENSING.value) - set(sequencer_module.SENSING)
-  if unknown or not _SENSING.value:
-    cli.fail(f'--sensing takes {", ".join(sequencer_module.SENSING)}, got {_SENSING.value}')
-  if not set(_REGRASP_AXES.value or ()) <= {'z', 'x'}:
-    cli.fail(f'--regrasp_axes takes z and x, or nothing for no regrasps; got {_REGRASP_AXES.value}')
-  runs = dict(z=_Z_RUN.value or sequencer_module.default_run(shape, 'z'))
+def chosen(shape):
+  """The runs and options of `shape`'s re-orientation: its pair.json's, the flags' over them."""
+  try:
+    pair = sequencer_module.pair(shape)
+  except ValueError as e:
+    cli.fail(e)
+  runs = dict(z=_Z_RUN.value or pair['z'])
   if _TARGETS.value != 'z':  # Turns off the z axis need the pivoting policy.
-    runs['x'] = _X_RUN.value or sequencer_module.default_run(shape, 'x')
+    runs['x'] = _X_RUN.value or pair['x']
+  given = dict(mirrored=_MIRRORED.value, lift=_LIFT.value, regrasp_axes=_REGRASP_AXES.value)
+  return runs, {k: pair[k] if v is None else v for k, v in given.items()}
+
+
+def measure(shape, runs, mirrored, lift, regrasp_axes):
+  """Each sensing's report over the same targets, the rates, and the first episode's frames."""
   from dmgait import suite  # pylint: disable=g-import-not-at-top
   from agents.ppo import collection  # pylint: disable=g-import-not-at-top
-
-  def make_env(settings):
-    return suite.load('hand', f'reorient_{shape}', task_kwargs=loading.task_kwargs(
-        settings, _INIT.value, targets=_TARGETS.value, random=_SEED.value))
-
   try:
     policies, rates, settings = load_runs(runs)
   except checkpoints.CheckpointError as e:
-    cli.fail(f'{e}; train the axis policies first (docs/results.md)')
-  env = make_env(settings)
+    cli.fail(f'{e}; train the axis policies first (agents/run_ppo.py)')
+
+  def make_env():
+    return suite.load('hand', f'reorient_{shape}', task_kwargs=loading.task_kwargs(
+        settings, _INIT.value, targets=_TARGETS.value, random=_SEED.value))
+
+  env = make_env()
   keys, action_size = collection.observation_keys(env), env.action_spec().shape[0]
   env.close()
   actors = {axis: loading.greedy_actor(config, saved, keys, action_size)
             for axis, (config, saved) in policies.items()}
-  options = sequencer_module.default_options(shape)
-  mirrored = options['mirrored'] if _MIRRORED.value is None else _MIRRORED.value
-  lift_on = options['lift'] if _LIFT.value is None else _LIFT.value
-  regrasp_axes = options['regrasp_axes'] if _REGRASP_AXES.value is None else _REGRASP_AXES.value
   if mirrored:
     actors, rates = sequencer_module.with_mirrors(actors, rates)
   results, video = {}, []
   for sensing in _SENSING.value:
-    env = make_env(settings)  # The same seed: the same targets for each sensing.
-    lift = (sequencer_module.Lift(env.physics, env.task.hand, env.task.action_scale)
-            if lift_on and sensing == 'object' else None)
-    sequencer = sequencer_module.Sequencer(actors, rates, sensing, lift, regrasp_axes)
+    env = make_env()  # The same seed: the same targets for each sensing.
+    lifter = (sequencer_module.Lift(env.physics, env.task.hand, env.task.action_scale)
+              if lift and sensing == 'object' else None)
+    sequencer = sequencer_module.Sequencer(actors, rates, sensing, lifter, regrasp_axes)
     episodes = [episode(env, sequencer, video if _VIDEO.value and i == 0 and not results
                         else None) for i in range(_EPISODES.value)]
     env.close()
     results[sensing] = dict(report(episodes, rates), episodes_detail=episodes)
-  if _VIDEO.value:
-    import imageio  # pylint: disable=g-import-not-at-top
-    imageio.mimwrite(_VIDEO.value, video, fps=round(1 / task_module.CONTROL_TIMESTEP))
-  result = dict(object=shape, targets=_TARGETS.value, runs=runs, rates_rad_per_s=rates,
-                mirrored=mirrored, lift=lift_on, regrasp_axes=list(regrasp_axes),
-                seed=_SEED.value, sensing=results)
-  if _JSON.value:
-    print(json.dumps(result))
-    return
-  print(f'reorient_{shape}, {_TARGETS.value} targets, {_EPISODES.value} episodes of up to '
-        f'{reorientation.TIME_LIMIT:.0f} s{", mirrored" if mirrored else ""}'
-        f'{", lifts (object sensing)" if lift_on else ""}, regrasps of stalled turns about '
-        f'{", ".join(regrasp_axes) or "no axis"}; rates ' +
-        ', '.join(f'{axis} {rate:.2f} rad/s' for axis, rate in rates.items()))
-  for sensing, r in results.items():
+  return results, rates, video
+
+
+def print_table(result):
+  print(f'reorient_{result["object"]}, {result["targets"]} targets, {_EPISODES.value} episodes '
+        f'of up to {reorientation.TIME_LIMIT:.0f} s{", mirrored" if result["mirrored"] else ""}'
+        f'{", lifts (object sensing)" if result["lift"] else ""}, regrasps of stalled turns '
+        f'about {", ".join(result["regrasp_axes"]) or "no axis"}; rates ' +
+        ', '.join(f'{axis} {rate:.2f} rad/s' for axis, rate in result['rates_rad_per_s'].items()))
+  for sensing, r in result['sensing'].items():
     seconds, ratio = r['seconds_to_success_median'], r['over_predicted_median']
     by_axis = ', '.join(f'{axis} {n}' for axis, n in r['drops_by_axis'].items())
     print(f'  sensing {sensing:6s}: success {r["success_rate"]:5.0%}, drops {r["drop_rate"]:4.0%} '
@@ -196,6 +181,28 @@ def main(argv):
           f'(median; planned {r["predicted_seconds_median"]:.1f} s, ratio '
           f'{"-" if ratio is None else format(ratio, ".2f")}), '
           f'final error {r["final_error_rad_median"]:.2f} rad')
+
+
+def main(argv):
+  del argv  # Unused.
+  shape = _OBJECT.value
+  unknown = set(_SENSING.value) - set(sequencer_module.SENSING)
+  if unknown or not _SENSING.value:
+    cli.fail(f'--sensing takes {", ".join(sequencer_module.SENSING)}, got {_SENSING.value}')
+  if not set(_REGRASP_AXES.value or ()) <= {'z', 'x'}:
+    cli.fail(f'--regrasp_axes takes z and x, or nothing for no regrasps; got {_REGRASP_AXES.value}')
+  runs, options = chosen(shape)
+  results, rates, video = measure(shape, runs, **options)
+  if _VIDEO.value:
+    import imageio  # pylint: disable=g-import-not-at-top
+    imageio.mimwrite(_VIDEO.value, video, fps=round(1 / task_module.CONTROL_TIMESTEP))
+  result = dict(object=shape, targets=_TARGETS.value, runs=runs, rates_rad_per_s=rates,
+                mirrored=options['mirrored'], lift=options['lift'],
+                regrasp_axes=list(options['regrasp_axes']), seed=_SEED.value, sensing=results)
+  if _JSON.value:
+    print(json.dumps(result))
+  else:
+    print_table(result)
 
 
 if __name__ == '__main__':

@@ -15,30 +15,23 @@ until the turn is made. What tells it a turn is made is its `sensing`:
   policy's rate (dead reckoning), and the plan is never revised; the
   orientation is read once, at the start, as the command "turn by this much".
 
-Plans stop short of the target by up to half the task's tolerance where that
-saves turning (`reorientation.plan`). A policy drops the object most often just
-after it takes over a grasp in motion, so a switch of axis waits, with the
-acting policy going on, until four fingertips hold (read from the hand's
-touch), for a second at most (docs/lab.md, "sequencing the sphere's
-policies"); then, for its first 0.2 s, the new policy's action is blended
-with the old one's, from a fifth of it to four fifths, which drops the object
-less than a switch at once (docs/lab.md, "blended take-overs"). With the
-object's pose it also sees a turn stall, the policy holding a grasp it cannot
-turn from, and has the other axis's policy turn 1 rad to regrasp before it
-plans again (docs/lab.md, "stalled turns, with blended take-overs"), for a
-stalled turn about each of `regrasp_axes` (the cube's stalled gait goes on).
+Plans stop short of the target by up to half the task's tolerance. A switch of
+axis waits, with the acting policy going on, until four fingertips hold, for a
+second at most; then, for its first 0.2 s, the new policy's action is blended
+with the old one's. With the object's pose it also sees a turn stall (the
+policy holds a grasp it cannot turn from) and has the other axis's policy turn
+1 rad to regrasp before it plans again, for a stalled turn about each of
+`regrasp_axes`. Given a `Lift`, before a switch it first carries an object
+that has sunk in the grasp back up to the grasp centre's height.
+`with_mirrors` adds each policy's mirror image (`dmgait.mirror`), which turns
+about the opposite axis, so that every turn can go the shorter way round.
 
-Given a `Lift`, with the object's pose it sees an object that has sunk in the grasp,
-from which a take-over most often drops it: then, before the switch, every
-touching fingertip moves up and presses in (`Lift`), carrying the object back
-to the grasp centre's height, for a second at most (docs/lab.md, "lifting a
-sunk object before a take-over"; `agents/reorient.py --lift`).
-
-Each policy turns one way. `with_mirrors` adds each one's mirror image
-(`dmgait.mirror`), which turns about the opposite axis with no training, so
-that every turn can go the shorter way round (docs/lab.md, "mirrored
-policies").
+Which runs an object's re-orientation uses, and how, is data:
+`runs/reorient/<object>/pair.json` (`pair`).
 """
+
+import json
+import pathlib
 
 from acme import core
 import numpy as np
@@ -55,24 +48,17 @@ _FIRM_CONTACTS = 4
 # ...or this many control steps (1 s) have passed.
 _MAX_WAIT_STEPS = 20
 # With the object's pose, a turn that gains less than this (rad) in this many
-# control steps (2 s) has stalled: the acting policy holds a grasp it cannot
-# turn from...
+# control steps (2 s) has stalled...
 _STALL_RAD = 0.2
 STALL_STEPS = 40
-# ...so the other axis's policy turns this far (rad), which regrasps, and the
-# plan is made again from there.
+# ...so the other axis's policy turns this far (rad), which regrasps.
 NUDGE_RAD = 1.0
-# The axes whose stalled turns are so regrasped, where an object does not say.
+# The axes whose stalled turns are regrasped, where a pair does not say.
 REGRASP_AXES = ('z', 'x')
 # For this many control steps after a take-over the action blends both policies'.
 BLEND_STEPS = 4
-# An episode's first plan starts with a turn about z unless that takes this
-# much longer (s): its grasp is one from SGS about z, which the z gait was
-# trained from and the x pivot was not; the pivot dropped 11 % of the sphere's
-# first turns from them, the gait 2 %, and the pivot holds the grasps the gait
-# hands over. 6 s had the whole effect on the design targets, and leaves a
-# single turn about x (up to 90 degrees) to the pivot (docs/lab.md, "the first
-# turn about z").
+# An episode's first plan starts with a turn about z (the axis of its SGS
+# grasp) unless that takes this much longer (s).
 FIRST_AXIS, FIRST_CHARGE = 'z', 6.0
 # How far (rad) a plan may stop short of the target: within the task's tolerance.
 _PLAN_TOLERANCE = reorientation.TOLERANCE / 2
@@ -81,46 +67,34 @@ _PLAN_TOLERANCE = reorientation.TOLERANCE / 2
 # control steps (1 s) at most.
 SUNK = 0.005
 MAX_LIFT_STEPS = 20
-# The runs an object's re-orientation takes its axis policies from, where they are
-# not its shipped runs/gait_<object>_<axis>. The sphere's z gait is seed 4 of the
-# seeds of the default settings (runs/gait_sphere_z_episodes5/): they gait
-# alike, but the grasps seed 4 hands over are the ones the x pivot holds best
-# (docs/lab.md, "choosing the sphere's gait by its hand-overs"); its pivot is the
-# six-pass one, which holds them better than the shipped ten-pass pivot: on 2,000
-# targets that chose nothing it drops 9.1 %, the shipped 12.2 % (docs/lab.md,
-# "the sphere's pivot at six passes"). The cube's pair
-# was chosen the same way, on 1,000 design targets and then 1,950 more: the cube
-# gait trained from seed 4's (seed 0, then 3 M steps more) and the six-pass pivot
-# (seed 1), each trained with a cost on the cube sinking in the grasp
-# (`--sink_cost` 30 and 10); on 2,000 targets that chose nothing it drops 9.8 %,
-# the earlier pair 10.6 % (docs/lab.md, "1,000 design targets, and a cost on
-# sinking", and "the cube's pair at its floor").
-_RUNS = {('sphere', 'z'): 'runs/gait_sphere_z_episodes5/seed_4',
-         ('sphere', 'x'): 'runs/gait_sphere_x_epochs6',
-         ('cube', 'z'): 'runs/gait_cube_z_from_seed4_sink30_6M',
-         ('cube', 'x'): 'runs/gait_cube_x_epochs6_sink10'}
-# How an object is re-oriented where not one way, without lifts, with every
-# stall regrasped: the cube's slow turns go the shorter way round and it sinks
-# in the grasp, so it takes the mirror images and the lift; the sphere drops
-# more with either (docs/results.md, "Re-orientation"). A regrasp of the cube's
-# stalled gait loses it more often than the gait does by going on: on 6,950
-# targets, 44 drops fewer against 25 more time-outs (docs/lab.md, "the cube's
-# stalled gait goes on").
-_OPTIONS = {'cube': dict(mirrored=True, lift=True, regrasp_axes=('x',))}
 # The axes the policies turn about, in the hand frame.
 AXES = {'x': np.array([1.0, 0.0, 0.0]), 'z': np.array([0.0, 0.0, 1.0]),
         '-x': np.array([-1.0, 0.0, 0.0]), '-z': np.array([0.0, 0.0, -1.0])}
+# What a pair.json holds beside its runs, and the values where it is silent.
+PAIR_OPTIONS = dict(mirrored=False, lift=False, regrasp_axes=REGRASP_AXES)
 
 
-def default_run(shape, axis):
-  """The run whose policy turns `shape` about `axis` in a re-orientation."""
-  return _RUNS.get((shape, axis), f'runs/gait_{shape}_{axis}')
+def pair(shape, root='.'):
+  """How `shape` is re-oriented, from `root`/runs/reorient/<shape>/pair.json.
 
+  Returns {'z': run, 'x': run, 'mirrored', 'lift', 'regrasp_axes'}, runs as
+  paths from `root`.
 
-def default_options(shape):
-  """How `shape` is re-oriented: {'mirrored', 'lift', 'regrasp_axes'} (`Sequencer`'s)."""
-  return {'mirrored': False, 'lift': False, 'regrasp_axes': REGRASP_AXES,
-          **_OPTIONS.get(shape, {})}
+  Raises:
+    ValueError: if the file is missing or names anything else.
+  """
+  path = pathlib.Path(root) / 'runs' / 'reorient' / shape / 'pair.json'
+  try:
+    given = json.loads(path.read_text())
+  except (OSError, ValueError) as e:
+    raise ValueError(f'{path}: not a re-orientation pair ({e})') from None
+  unknown = set(given) - {'z', 'x', *PAIR_OPTIONS}
+  if unknown or not {'z', 'x'} <= set(given):
+    raise ValueError(f'{path} must name runs z and x and may set {", ".join(PAIR_OPTIONS)}; '
+                     f'got {sorted(given)}')
+  chosen = dict(PAIR_OPTIONS, **given)
+  chosen['regrasp_axes'] = tuple(chosen['regrasp_axes'])
+  return chosen
 
 
 class Mirrored(core.Actor):

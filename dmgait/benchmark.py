@@ -10,16 +10,15 @@ Each control step is timed twice on the same state: once as `env.step(action)`,
 once as the bare MuJoCo calls it makes (`environment.step_physics`: the
 physics steps and the forward pass that reads the sensors at their end) on a
 copy of the data taken just before it, with the set-points the step applied.
-Their ratio is the cost of everything the environment adds around MuJoCo, in
-Python and in `dmgait/_control_step.c` (action handling, touch, reward,
-observations). The copy's calls run with MuJoCo's
+Their ratio is the cost of everything the environment adds in Python (action
+handling, touch, reward, observations). The copy's calls run with MuJoCo's
 code and data hot from the step just made, so dmgait's environment is also
 timed against its MuJoCo calls where env.step makes them ("in place"), which
 the Python between them leaves colder. The same is measured for composer's
 stock `Environment` against its `mj_step` calls, one per physics step, and
 the time of a reset from the bank. The speed-up of the default over the
-reference includes everything, the forward pass too. Last, env.step's time
-outside MuJoCo in place, piece by piece: the task's action, the grasp state and reward, the
+reference includes everything, the forward pass too. Last, env.step's Python
+in place, piece by piece: the task's action, the grasp state and reward, the
 hand's touch readings, the observations, and the rest (composer's step).
 """
 

@@ -65,7 +65,6 @@ class _Updater(observation.Updater):
     self._reads = [(name, enabled.observation_callable, enabled.buffer.dtype)
                    for name, enabled in self._enabled_structure.items()
                    ] if self._direct else []
-    self._mapping = type(self._enabled_structure)  # A dict, or the task's own kind.
     self._stepped = False  # The reset's observation is in the buffers.
 
   def prepare_for_next_control_step(self):
@@ -81,8 +80,8 @@ class _Updater(observation.Updater):
   def get_observation(self):
     if not (self._direct and self._stepped):
       return super().get_observation()
-    observation = {name: np.array(read(), dtype) for name, read, dtype in self._reads}
-    return observation if self._mapping is dict else self._mapping(observation)
+    return type(self._enabled_structure)(
+        (name, np.array(read(), dtype)) for name, read, dtype in self._reads)
 
 
 class Environment(composer.Environment):

@@ -2,16 +2,13 @@
 
 The task's reward and termination and the grasp samplers' acceptance test all
 read the same `GraspState`, so "held", "touching" and "dropped" mean one thing.
-The readings are MuJoCo sensors, evaluated in C with the rest of the state,
-and the arithmetic on them is C's too (`dmgait/_control_step.c`).
+The readings are MuJoCo sensors, evaluated in C with the rest of the state.
 """
 
 import dataclasses
 
 from dm_control import mjcf
 import numpy as np
-
-from dmgait import _control_step
 
 # Where the object is held, in the hand frame: above the palm's centre, within
 # reach of all five fingertips.
@@ -82,13 +79,21 @@ class GraspMonitor:
     start = int(bound.adr[0])
     if int(bound.dim.sum()) != 6 + self._num_tips + 3 or list(bound.adr) != sorted(bound.adr):
       raise ValueError('The grasp sensors must be adjacent, in the order added.')
-    self._start = start
+    self._readings = slice(start, start + int(bound.dim.sum()))
 
   def read(self, physics):
     """Returns the `GraspState` of the current sensor readings."""
-    angular_velocity, touching = np.empty(3), np.empty(self._num_tips, bool)
-    num_contacts, other_hand_contact, dropped, depth = _control_step.grasp(
-        physics.data.ptr.sensordata, self._start, self._num_tips, *GRASP_CENTRE,
-        DROP_DISTANCE**2, angular_velocity, touching)
-    return GraspState(angular_velocity, touching, num_contacts, other_hand_contact,
-                      dropped, depth)
+    readings = physics.data.ptr.sensordata[self._readings]
+    values = readings.tolist()  # Python floats: cheaper than numpy for 14 numbers.
+    cx, cy, cz = GRASP_CENTRE
+    x, y, z = values[0] - cx, values[1] - cy, values[2] - cz
+    tips = values[6:6 + self._num_tips]
+    num_contacts = self._num_tips - tips.count(0.0)
+    hand, palm, total = values[6 + self._num_tips:]
+    return GraspState(
+        angular_velocity=readings[3:6].copy(),
+        fingertips_touching=readings[6:6 + self._num_tips] > 0,
+        num_contacts=num_contacts,
+        other_hand_contact=hand > num_contacts,
+        dropped=palm > 0 or total > hand or x * x + y * y + z * z > DROP_DISTANCE**2,
+        depth=max(0.0, -z))

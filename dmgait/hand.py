@@ -7,7 +7,6 @@ from dm_control.composer.variation import distributions
 from dm_control.composer.variation import noises
 import numpy as np
 
-from dmgait import _control_step
 from dmgait import assets
 from dmgait import touch
 
@@ -115,12 +114,7 @@ class Hand(composer.Entity):
   def after_compile(self, physics, random_state):
     del random_state  # Unused.
     self._qpos_index = _as_slice(physics.bind(self._joints).qposadr)
-    actuators = physics.bind(self._actuators)
-    self._actuator_index = _as_slice(actuators.element_id)
-    if not isinstance(self._actuator_index, slice):
-      raise ValueError('The hand\'s actuators must be adjacent in the model.')
-    self._ctrl_low, self._ctrl_high = (np.ascontiguousarray(actuators.ctrlrange[:, i])
-                                       for i in (0, 1))
+    self._actuator_index = _as_slice(physics.bind(self._actuators).element_id)
     self._touch.after_compile(
         physics, contact_sensors=self._touch_sensors,
         centre_sensors=self._tip_centre_sensors,
@@ -140,16 +134,6 @@ class Hand(composer.Entity):
 
   def set_joint_setpoints(self, physics, setpoints):
     physics.data.ptr.ctrl[self._actuator_index] = setpoints
-
-  def move_joint_setpoints(self, physics, action, scale):
-    """Moves each set-point by `scale` times its action clipped to [-1, 1].
-
-    The set-points stay within the actuators' control ranges. Returns False,
-    and moves none, when an action is not finite.
-    """
-    return _control_step.move_setpoints(
-        action, physics.data.ptr.ctrl, self._actuator_index.start,
-        self._ctrl_low, self._ctrl_high, scale)
 
 
 class HandObservables(composer.Observables):

@@ -7,7 +7,7 @@ was dropped and how many fingertips held it at each step.
 The turn of a control step is read from the object's orientations at its start
 and end, not from w sampled once in it: a set-point step moves the fingers,
 and the object with them, mostly early in the step, so w at its end
-under-counts the turn (by 10-25 % for the shipped policy).
+under-counts the turn.
 
 The turn is also summed over the steps that end with the object held by three
 or more fingertips and nothing else, the reward's own condition: an object

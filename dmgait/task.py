@@ -115,12 +115,8 @@ def parse_physics(text):
 
 
 # Every task's physics: 10 ms steps, 5 to a control step, as MuJoCo Playground's
-# LEAP tasks, and MuJoCo's solver otherwise. Chosen by the physics-step study
-# (`agents/physics_study.py`, docs/benchmarks.md): against 2 ms steps, banked
-# grasps, held grasps, touch readings, the scripted gait and the policy trained
-# at 2 ms stay within the noise, and a control step costs less than half as
-# much. The solver needs about 3 iterations a step here, so its limits do not
-# bind; a pyramidal cone is cheaper but holds fewer SGS grasps of the sphere.
+# LEAP tasks, and MuJoCo's solver otherwise (`agents/physics_study.py` compares
+# the settings).
 PHYSICS = PhysicsOptions(timestep=0.01)
 
 
@@ -153,11 +149,9 @@ class Gait(composer.Task):
         centre, redrawn `perturbation_rate` times a second; 0 for none.
       perturbation_rate: how often (Hz) the perturbation force is redrawn.
       drop_penalty: subtracted from the reward of the step that drops the
-        object. 0 is the paper's eq. 2; a positive penalty removes eq. 2's
-        incentive to end an episode early (docs/lab.md).
+        object; 0 is the paper's eq. 2.
       sink_cost: reward lost per control step per metre the object's centre is
-        below the grasp centre: a sunk object is the one a take-over drops
-        (docs/lab.md); 0 is eq. 2.
+        below the grasp centre; 0 is eq. 2.
       log_observables: also put the reward's inputs and the object's state in
         every observation, for logging (the policy must not read them).
       physics: `PhysicsOptions`, or a dict of some of their fields; None for
@@ -253,7 +247,8 @@ class Gait(composer.Task):
     self._monitor.after_compile(physics)
     # Observables are evaluated once at compile time, before any state is read.
     self._set_state(grasp.GraspState.empty(len(self._hand.fingertips)))
-    self._action_shape = (len(self._hand.actuators),)
+    ctrlrange = physics.bind(self._hand.actuators).ctrlrange
+    self._ctrl_low, self._ctrl_high = ctrlrange[:, 0].tolist(), ctrlrange[:, 1].tolist()
     self._initializer.after_compile(physics, self._monitor)
 
   def initialize_episode(self, physics, random_state):
@@ -263,11 +258,19 @@ class Gait(composer.Task):
 
   def before_step(self, physics, action, random_state):
     action = np.asarray(action, dtype=np.float64)
-    if action.shape != self._action_shape:
+    if action.shape != (len(self._ctrl_low),):
       raise ValueError(f'Action has shape {action.shape}; expected '
-                       f'{self._action_shape}, one set-point change per joint.')
-    if not self._hand.move_joint_setpoints(physics, action, self._action_scale):
-      raise ValueError(f'Action must be finite; got {action}.')
+                       f'({len(self._ctrl_low)},), one set-point change per joint.')
+    # Fifteen numbers: Python floats cost less than numpy calls here, right
+    # after the physics, when numpy's machinery is out of the caches.
+    setpoints = []
+    for a, q, low, high in zip(action.tolist(), self._hand.joint_setpoints(physics).tolist(),
+                               self._ctrl_low, self._ctrl_high):
+      if not math.isfinite(a):
+        raise ValueError(f'Action must be finite; got {action}.')
+      q += self._action_scale * (-1.0 if a < -1.0 else 1.0 if a > 1.0 else a)
+      setpoints.append(low if q < low else high if q > high else q)
+    self._hand.set_joint_setpoints(physics, setpoints)
     if self._perturbation_force and physics.time() >= self._next_perturbation:
       direction = random_state.normal(size=3)
       direction /= np.linalg.norm(direction)

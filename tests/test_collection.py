@@ -114,16 +114,6 @@ def test_training_episodes_are_cut_at_their_length_and_bootstrapped():
     config_module.PPOConfig(training_episode_seconds=-1.0)
 
 
-def test_a_run_recorded_before_cut_training_episodes_resumes_with_its_own():
-  """A config.json without the field trained on the task's 30 s episodes."""
-  recorded = dataclasses.asdict(config_module.PPOConfig())
-  del recorded['training_episode_seconds']
-  assert config_module.from_json(recorded).training_episode_seconds == 0.0
-  assert config_module.PPOConfig().training_episode_seconds == 5.0
-  recorded['training_episode_seconds'] = 10.0
-  assert config_module.from_json(recorded).training_episode_seconds == 10.0
-
-
 def test_continued_episodes_go_on_from_where_the_last_was_cut():
   environment = suite.load('hand', 'gait_sphere_z', task_kwargs=dict(init='fixed', random=0))
   # Episodes of 1 s, runs of them of 3 s.

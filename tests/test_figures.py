@@ -29,7 +29,7 @@ def test_the_click_is_past_any_twist_and_a_turn_per_30_s():
 
 def test_fig6_plots_each_run_and_finds_its_click(tmp_path):
   runs = tmp_path / 'runs'
-  for name in ('gait_sphere_z', 'gait_sphere_z_fixed'):
+  for name in ('gait_sphere_z', 'fixed/gait_sphere_z'):
     (runs / name).mkdir(parents=True)
     for file in ('metrics.csv', 'config.json'):
       shutil.copy(os.path.join(ROOT, 'runs', name, file), runs / name)
@@ -38,7 +38,7 @@ def test_fig6_plots_each_run_and_finds_its_click(tmp_path):
   assert result.returncode == 0, result.stderr[-2000:]
   assert (tmp_path / 'figures' / 'fig6.png').stat().st_size > 10000
   numbers = json.loads((tmp_path / 'figures' / 'fig6.json').read_text())
-  assert set(numbers) == {'gait_sphere_z', 'gait_sphere_z_fixed'}
+  assert set(numbers) == {'gait_sphere_z', 'fixed/gait_sphere_z'}
   shipped = numbers['gait_sphere_z']
   settings = json.loads((runs / 'gait_sphere_z' / 'config.json').read_text())
   seconds = settings['ppo'].get('training_episode_seconds') or 30.0
@@ -57,11 +57,11 @@ def test_fig6_plots_each_run_and_finds_its_click(tmp_path):
   assert shipped['wall_clock_s'] == float(rows[-1]['wall_time_s'])
   [row] = [line for line in result.stdout.splitlines() if line.startswith('| `gait_sphere_z`')]
   assert f'{evaluation["rotation_rad_median"]:.2f} / ' in row and '(3–4 M)' in row
-  [row] = [line for line in result.stdout.splitlines() if '`gait_sphere_z_fixed`' in line]
-  assert 'not evaluated' in row and numbers['gait_sphere_z_fixed']['paper_click_steps_m'] is None
+  [row] = [line for line in result.stdout.splitlines() if '`fixed/gait_sphere_z`' in line]
+  assert 'not evaluated' in row and numbers['fixed/gait_sphere_z']['paper_click_steps_m'] is None
   assert shipped['seeds'] == dict(tried=[0], found=[0])
   # Another seed of the same settings that did not find the gait counts as tried.
-  other = runs / 'gait_sphere_z_seeds' / 'seed_1'
+  other = runs / 'seeds' / 'gait_sphere_z' / 'seed_1'
   other.mkdir(parents=True)
   (other / 'config.json').write_text(json.dumps(dict(settings, seed=1)))
   (other / 'evaluation.json').write_text(json.dumps(dict(evaluation, rotation_rad_median=2.0)))
@@ -166,11 +166,13 @@ def test_fig7_and_fig8_evaluate_the_shipped_policy_as_evaluate_does(tmp_path):
   assert 'not trained' in result.stdout
 
 
-def _copy_run(source, target, **settings):
-  """A run's metrics and config (changed by `settings`) copied to `target`."""
+def _copy_run(source, target, observations=None, **settings):
+  """A run's metrics and config (changed by `settings`, and its observations) copied to `target`."""
   target.mkdir(parents=True)
   shutil.copy(os.path.join(ROOT, 'runs', source, 'metrics.csv'), target)
   saved = json.loads(open(os.path.join(ROOT, 'runs', source, 'config.json')).read())
+  if observations:
+    saved['task_kwargs']['observations'] = observations
   (target / 'config.json').write_text(json.dumps(dict(saved, **settings)))
 
 
@@ -190,16 +192,17 @@ def test_fig9_draws_each_ablation_by_its_stages_and_checks_what_they_saw(tmp_pat
   assert cube['steps_to_click'] == sphere['steps_to_click'] + 5_000_000
   assert list(numbers['7']['stages']) == ['gait_sphere_z']
   # What is not trained is named with the command that trains it.
-  assert ('--observations q,c,n_hat --init_from runs/ablations/7/sphere --num_steps 3000000 '
-          '--run_dir runs/ablations/7/cube') in result.stdout
-  assert ('--task gait_sphere_z --observations q,t_n --num_steps 5000000 '
-          '--run_dir runs/ablations/9/sphere &&') in result.stdout
+  assert ('''--task_kwargs '{"observations": ["q", "c", "n_hat"]}' --init_from '''
+          'runs/ablations/7/sphere --num_steps 3000000 --run_dir runs/ablations/7/cube'
+          ) in result.stdout
+  assert ('''--task gait_sphere_z --task_kwargs '{"observations": ["q", "t_n"]}' '''
+          '--num_steps 5000000 --run_dir runs/ablations/9/sphere &&') in result.stdout
   # A stage that saw other observations, or did not start from the stage before it, is refused.
   _copy_run('gait_sphere_z', runs / 'ablations' / '7' / 'cube', task='gait_cube_z',
             observations=['q', 'c', 'n_hat'])
   result = _figures('fig9', '--runs', str(runs), '--out', str(out))
   assert result.returncode == 2
-  assert 'did not start from the gait_sphere_z stage before it' in result.stderr
+  assert "stages trained on ['gait_cube_z'], but its stages are" in result.stderr
   _copy_run('gait_sphere_z', runs / 'ablations' / '2' / 'sphere', observations=['q', 'q_d'])
   result = _figures('fig9', '--runs', str(runs), '--out', str(out))
   assert result.returncode == 2

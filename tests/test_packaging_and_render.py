@@ -1,4 +1,4 @@
-"""The wheel carries the MJCF and the built C; the render command writes a video (OSMesa)."""
+"""The wheel carries the MJCF; the render command writes a video (OSMesa)."""
 
 import os
 import subprocess
@@ -27,7 +27,6 @@ def test_wheel_holds_the_mjcf(wheel):
   expected |= {f'dmgait/xml/objects/{shape}.xml' for shape in
                ('sphere', 'cylinder', 'cube', 'icosahedron', 'dodecahedron')}
   assert expected <= names
-  assert any(n.startswith('dmgait/_control_step.') and n.endswith('.so') for n in names)
 
 
 def test_installed_wheel_loads_every_object_outside_the_checkout(wheel, tmp_path):
@@ -35,10 +34,9 @@ def test_installed_wheel_loads_every_object_outside_the_checkout(wheel, tmp_path
   subprocess.run([sys.executable, '-m', 'pip', 'install', '--no-deps', '-q',
                   '--target', str(target), str(wheel)], check=True)
   script = (
-      'import dmgait, dmgait.assets as a, dmgait._control_step as c\n'
+      'import dmgait, dmgait.assets as a\n'
       'from dmgait import suite\n'
       'assert a.XML_DIR.is_relative_to(dmgait.__path__[0]), a.XML_DIR\n'
-      'assert c.__file__.startswith(dmgait.__path__[0]), c.__file__\n'
       'for shape in ("sphere", "cylinder", "cube", "icosahedron", "dodecahedron"):\n'
       '  env = suite.load("hand", f"gait_{shape}_x", task_kwargs={"init": "fixed"})\n'
       '  env.reset(); env.close()\n'

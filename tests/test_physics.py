@@ -1,6 +1,5 @@
 """The physics options: the default step, options reaching the model, and touch at each step."""
 
-import dataclasses
 import json
 import os
 import subprocess
@@ -8,7 +7,6 @@ import sys
 
 import pytest
 
-from agents.ppo import loading
 from dmgait import probes
 from dmgait import suite
 from dmgait import task as task_module
@@ -71,14 +69,6 @@ def test_a_pressed_fingertip_reads_the_press_at_every_step(make_env, timestep, f
   env.reset()
   probes.press(env, 1, (0.0, 0.0, 1.0), force)
   assert env.task.hand.touch.forces[1] == pytest.approx(force, rel=0.01)
-
-
-def test_runs_from_before_the_physics_was_recorded_load_at_two_millisecond_steps():
-  settings = dict(init='sgs', observations=['q'])
-  assert loading.task_kwargs(settings)['physics'] == dataclasses.asdict(
-      task_module.PhysicsOptions(timestep=0.002))
-  recorded = dict(settings, physics=dataclasses.asdict(task_module.PHYSICS))
-  assert loading.task_kwargs(recorded)['physics']['timestep'] == 0.01
 
 
 def test_the_study_compares_settings_in_one_table(tmp_path):

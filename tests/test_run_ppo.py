@@ -5,6 +5,7 @@ import dataclasses
 import json
 import os
 import re
+import shutil
 import subprocess
 import sys
 
@@ -16,7 +17,7 @@ from agents.ppo import run_logs
 from dmgait import task as task_module
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-TINY = ['--unroll_length', '256', '--num_minibatches', '2', '--noprogress',
+TINY = ['--unroll_length', '256', '--num_minibatches', '2',
         '--checkpoint_every', '1', '--hidden_sizes', '32,32']
 
 
@@ -24,6 +25,16 @@ def run(script, *args):
   return subprocess.run([sys.executable, os.path.join(ROOT, 'agents', script), *args],
                         capture_output=True, text=True, cwd=ROOT,
                         env=dict(os.environ, PYTHONWARNINGS='ignore'))
+
+
+@pytest.fixture(scope='module')
+def trained_run(tmp_path_factory):
+  """A tiny run of gait_sphere_z, 512 steps on one worker, that tests read and do not change."""
+  run_dir = tmp_path_factory.mktemp('trained') / 'run'
+  result = run('run_ppo.py', '--num_steps', '512', '--num_workers', '1', '--run_dir',
+               str(run_dir), *TINY)
+  assert result.returncode == 0, result.stderr[-3000:]
+  return run_dir
 
 
 def rows(run_dir):
@@ -36,7 +47,8 @@ def rows(run_dir):
 def test_smoke_run_writes_metrics_checkpoints_and_plot(tmp_path, workers, init, task):
   run_dir = tmp_path / 'run'
   result = run('run_ppo.py', '--task', task, '--num_steps', str(1536), '--num_workers',
-               str(workers), '--init', init, '--run_dir', str(run_dir), *TINY)
+               str(workers), '--task_kwargs', json.dumps(dict(init=init)), '--run_dir',
+               str(run_dir), *TINY)
   assert result.returncode == 0, result.stderr[-3000:]
   metrics = rows(run_dir)
   assert [int(r['env_steps']) for r in metrics] == list(
@@ -48,10 +60,14 @@ def test_smoke_run_writes_metrics_checkpoints_and_plot(tmp_path, workers, init, 
   assert os.listdir(run_dir / 'checkpoints')
   assert (run_dir / 'learning_curve.png').stat().st_size > 1000
   settings = json.loads((run_dir / 'config.json').read_text())
-  assert settings['num_workers'] == workers and settings['init'] == init
+  assert settings['num_workers'] == workers and settings['task_kwargs']['init'] == init
   # By default the finger-shared policy where the hand's symmetry holds, one MLP elsewhere.
   assert settings['ppo']['finger_shared'] == task.endswith('_z')
-  assert settings['physics'] == dataclasses.asdict(task_module.PHYSICS)
+  assert settings['task_kwargs']['physics'] == dataclasses.asdict(task_module.PHYSICS)
+  # Training's own defaults over the task's, recorded once (and SGS's only with SGS).
+  assert settings['task_kwargs']['drop_penalty'] == loading.TRAINING_TASK_KWARGS['drop_penalty']
+  assert settings['task_kwargs']['sector'] == (
+      loading.TRAINING_TASK_KWARGS['sector'] if init == 'sgs' else None)
 
 
 # With a policy lag the checkpoint holds the variables of the batch under way.
@@ -69,12 +85,9 @@ def test_resume_reproduces_the_uninterrupted_run(tmp_path, policy_lag):
       assert a[column] == b[column], (column, a['iteration'])
 
 
-def test_evaluate_prints_physical_metrics_as_json(tmp_path):
-  run_dir = tmp_path / 'run'
-  assert run('run_ppo.py', '--num_steps', '512', '--num_workers', '1', '--run_dir',
-             str(run_dir), *TINY).returncode == 0
-  result = run('evaluate.py', '--run', str(run_dir), '--episodes', '2', '--json',
-               '--noise', 'q=0.01', '--perturbation_force', '0.5')
+def test_evaluate_prints_physical_metrics_as_json(trained_run):
+  result = run('evaluate.py', '--run', str(trained_run), '--episodes', '2', '--json',
+               '--task_kwargs', json.dumps(dict(noise=dict(q=0.01), perturbation_force=0.5)))
   assert result.returncode == 0, result.stderr[-3000:]
   report = json.loads(result.stdout.strip().splitlines()[-1])
   for key in ('return_mean', 'rotation_rad_median', 'rotation_rad_mean',
@@ -83,6 +96,8 @@ def test_evaluate_prints_physical_metrics_as_json(tmp_path):
               'regrasps_mean'):
     assert key in report
   assert report['episodes'] == 2 and len(report['contacts_histogram']) == 6
+  assert report['noise'] == dict(q=0.01) and report['perturbation_force'] == 0.5
+  assert len(report['episode_rotation_rad']) == len(report['episode_dropped']) == 2
   assert list(report['rotation_rad_median_by_time']) == ['5', '10', '15', '20', '25', '30']
   assert sum(report['contacts_histogram']) == pytest.approx(1.0, abs=1e-3)
 
@@ -104,39 +119,27 @@ def test_a_run_with_wide_sectors_an_action_scale_physics_pushes_and_a_sink_cost_
     tmp_path):
   run_dir = tmp_path / 'run'
   result = run('run_ppo.py', '--num_steps', '512', '--num_workers', '1', '--run_dir',
-               str(run_dir), '--sgs_sector', '72', '--action_scale', '0.04', '--physics',
-               'timestep=0.005', '--perturbation_force', '20', '--sink_cost', '5', *TINY)
+               str(run_dir), '--task_kwargs', json.dumps(dict(
+                   sector=np.deg2rad(72), action_scale=0.04, physics=dict(timestep=0.005),
+                   perturbation_force=20, sink_cost=5)), *TINY)
   assert result.returncode == 0, result.stderr[-3000:]
-  settings = json.loads((run_dir / 'config.json').read_text())
-  assert settings['sgs_sector_deg'] == 72
+  recorded = json.loads((run_dir / 'config.json').read_text())['task_kwargs']
   physics = dict(dataclasses.asdict(task_module.PHYSICS), timestep=0.005)
-  # Evaluation starts from the run's SGS, with the run's action bound and physics.
-  assert loading.task_kwargs(settings) == dict(
-      init='sgs', observations=tuple(settings['observations']),
-      drop_penalty=settings['drop_penalty'], action_scale=0.04,
-      sector=pytest.approx(np.deg2rad(72)), physics=physics)
-  assert 'sector' not in loading.task_kwargs(settings, 'fixed')
-  # Its training episodes pushed the object, 20 N: out of every grasp; its
-  # evaluation does not, unless asked.
-  assert loading.training_task_kwargs(settings)['perturbation_force'] == 20
-  # Its sink cost shaped training alone: evaluation scores eq. 2.
-  assert loading.training_task_kwargs(settings)['sink_cost'] == 5
+  assert (recorded['sector'], recorded['action_scale'], recorded['physics']) == (
+      pytest.approx(np.deg2rad(72)), 0.04, physics)
+  settings = dict(task_kwargs=recorded)
+  # Evaluation starts from the run's SGS, with the run's action bound and physics...
+  evaluated = loading.task_kwargs(settings)
+  assert {k: evaluated[k] for k in ('init', 'sector', 'action_scale', 'physics')} == dict(
+      init='sgs', sector=pytest.approx(np.deg2rad(72)), action_scale=0.04, physics=physics)
+  assert loading.task_kwargs(settings, 'fixed')['sector'] is None
+  # ... without the 20 N pushes of its training episodes (out of every grasp) or
+  # its sink cost, which shaped training alone: evaluation scores eq. 2.
+  assert 'perturbation_force' not in evaluated and 'sink_cost' not in evaluated
+  assert (recorded['perturbation_force'], recorded['sink_cost']) == (20, 5)
   assert [float(row['drop_rate']) for row in run_logs.read(run_dir / 'metrics.csv')] == [1.0, 1.0]
   result = run('evaluate.py', '--run', str(run_dir), '--episodes', '1', '--json')
   assert result.returncode == 0, result.stderr[-3000:]
-
-
-def test_a_run_that_used_a_retired_option_evaluates_but_does_not_resume(tmp_path):
-  run_dir = tmp_path / 'run'
-  assert run('run_ppo.py', '--num_steps', '256', '--num_workers', '1', '--run_dir',
-             str(run_dir), *TINY).returncode == 0
-  settings = json.loads((run_dir / 'config.json').read_text())
-  settings.update(gait_fraction=0.5, clone=dict(episodes=0))
-  settings['ppo']['value_warmup_iterations'] = 0  # Off: no obstacle.
-  (run_dir / 'config.json').write_text(json.dumps(settings))
-  assert run('evaluate.py', '--run', str(run_dir), '--episodes', '1', '--json').returncode == 0
-  _one_line_error(run('run_ppo.py', '--resume', '--num_steps', '512', '--run_dir',
-                      str(run_dir), *TINY), 'the run used gait_fraction', 'e3f6785')
 
 
 def _one_line_error(result, *fragments):
@@ -148,13 +151,17 @@ def _one_line_error(result, *fragments):
     assert fragment in lines[0]
 
 
-def test_bad_input_gives_one_line_errors(tmp_path):
+def test_bad_input_gives_one_line_errors(tmp_path, trained_run):
   _one_line_error(run('run_ppo.py', '--task', 'gait_cup_z', '--run_dir', str(tmp_path / 'a')),
                   "Unknown task 'gait_cup_z'")
-  _one_line_error(run('run_ppo.py', '--observations', 'q,speed', '--run_dir', str(tmp_path / 'b')),
-                  "['speed']")
-  _one_line_error(run('run_ppo.py', '--action_scale', '0', '--run_dir', str(tmp_path / 'f')),
-                  'action_scale must be > 0')
+  _one_line_error(run('run_ppo.py', '--task_kwargs', '{"observations": ["q", "speed"]}',
+                      '--run_dir', str(tmp_path / 'b')), "['speed']")
+  _one_line_error(run('run_ppo.py', '--task_kwargs', '{"action_scale": 0}', '--run_dir',
+                      str(tmp_path / 'f')), 'action_scale must be > 0')
+  _one_line_error(run('run_ppo.py', '--task_kwargs', '{"colour": 1}', '--run_dir',
+                      str(tmp_path / 'c')), "Unknown task_kwargs ['colour']")
+  _one_line_error(run('run_ppo.py', '--task_kwargs', 'init=fixed', '--run_dir',
+                      str(tmp_path / 'd')), '--task_kwargs must be a JSON object')
   _one_line_error(run('run_ppo.py', '--task', 'gait_sphere_x', '--finger_shared', '--run_dir',
                       str(tmp_path / 'g')), '--finger_shared needs a z-axis task')
   _one_line_error(run('run_ppo.py', '--finger_index', '--nofinger_shared', '--run_dir',
@@ -163,15 +170,14 @@ def test_bad_input_gives_one_line_errors(tmp_path):
                       str(tmp_path / 'i')), 'finger_index needs the finger-shared policy')
   _one_line_error(run('run_ppo.py', '--policy_lag', '2', '--run_dir', str(tmp_path / 'j')),
                   'policy_lag must be 0 (collect, then learn) or 1')
-  _one_line_error(run('run_ppo.py', '--physics', 'timestep=0.003', '--run_dir',
-                      str(tmp_path / 'k')), '--physics: physics timestep must divide')
+  _one_line_error(run('run_ppo.py', '--task_kwargs', '{"physics": {"timestep": 0.003}}',
+                      '--run_dir', str(tmp_path / 'k')), 'physics timestep must divide')
   _one_line_error(run('run_ppo.py', '--resume', '--run_dir', str(tmp_path / 'missing')),
                   'no run directory')
   _one_line_error(run('evaluate.py', '--run', str(tmp_path / 'missing')), 'no run directory')
   # A run whose only checkpoint is corrupt.
   run_dir = tmp_path / 'corrupt'
-  assert run('run_ppo.py', '--num_steps', '256', '--num_workers', '1', '--run_dir',
-             str(run_dir), *TINY).returncode == 0
+  shutil.copytree(trained_run, run_dir)
   for checkpoint in (run_dir / 'checkpoints').iterdir():
     checkpoint.write_bytes(b'garbage')
   _one_line_error(run('evaluate.py', '--run', str(run_dir)), 'corrupt')
@@ -253,10 +259,8 @@ def test_workers_start_without_jax():
   assert result.stdout.strip() == '[]'
 
 
-def test_a_run_started_from_another_takes_its_learner_and_records_it(tmp_path):
-  source, started = tmp_path / 'sphere', tmp_path / 'cube'
-  assert run('run_ppo.py', '--num_steps', '512', '--num_workers', '1', '--run_dir', str(source),
-             *TINY).returncode == 0
+def test_a_run_started_from_another_takes_its_learner_and_records_it(tmp_path, trained_run):
+  source, started = trained_run, tmp_path / 'cube'
   result = run('run_ppo.py', '--task', 'gait_cube_z', '--num_steps', '0', '--num_workers', '1',
                '--run_dir', str(started), '--init_from', str(source), *TINY)
   assert result.returncode == 0, result.stderr[-2000:]

@@ -21,8 +21,8 @@ from dmgait import task as task_module
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 # The sphere's policies that its re-orientation runs.
-SPHERE_Z = os.path.join(ROOT, sequencer_module.default_run('sphere', 'z'))
-SPHERE_X = os.path.join(ROOT, sequencer_module.default_run('sphere', 'x'))
+SPHERE_Z = os.path.join(ROOT, sequencer_module.pair('sphere', ROOT)['z'])
+SPHERE_X = os.path.join(ROOT, sequencer_module.pair('sphere', ROOT)['x'])
 
 
 def _product(turns):
@@ -196,10 +196,11 @@ def _reorient(*args):
 def test_reorient_takes_the_objects_own_options_unless_told():
   """The cube re-orients mirrored with lifts, regrasping only a stalled pivot, by default;
   a flag changes each."""
-  assert sequencer_module.default_options('cube') == dict(mirrored=True, lift=True,
-                                                          regrasp_axes=('x',))
-  assert sequencer_module.default_options('sphere') == dict(mirrored=False, lift=False,
-                                                            regrasp_axes=('z', 'x'))
+  cube = sequencer_module.pair('cube', ROOT)
+  assert (cube['mirrored'], cube['lift'], cube['regrasp_axes']) == (True, True, ('x',))
+  sphere = sequencer_module.pair('sphere', ROOT)
+  assert (sphere['mirrored'], sphere['lift'], sphere['regrasp_axes']) == (False, False,
+                                                                          ('z', 'x'))
   for flags, mirrored, lift, regrasp_axes in (((), True, True, ['x']),
                                               (('--nolift', '--regrasp_axes=z,x'), True, False,
                                                ['z', 'x'])):
@@ -209,9 +210,19 @@ def test_reorient_takes_the_objects_own_options_unless_told():
     report = json.loads(result.stdout.strip().splitlines()[-1])
     assert (report['mirrored'], report['lift'], report['regrasp_axes']) == (
         mirrored, lift, regrasp_axes)
-    assert report['runs'] == dict(z=sequencer_module.default_run('cube', 'z'))
+    assert report['runs'] == dict(z=cube['z'])
     assert set(report['rates_rad_per_s']) == {'z', '-z'}  # The gait and its mirror image.
     assert bool(report['sensing']['object']['episodes_detail'][0]['lift_steps']) <= lift
+
+
+def test_a_pair_that_names_anything_else_is_refused(tmp_path):
+  (tmp_path / 'runs' / 'reorient' / 'cube').mkdir(parents=True)
+  path = tmp_path / 'runs' / 'reorient' / 'cube' / 'pair.json'
+  with pytest.raises(ValueError, match='must name runs z and x'):
+    path.write_text(json.dumps(dict(z='runs/gait_cube_z', mirror=True)))
+    sequencer_module.pair('cube', tmp_path)
+  with pytest.raises(ValueError, match='not a re-orientation pair'):
+    sequencer_module.pair('sphere', tmp_path)
 
 
 def test_reorient_reports_each_sensing_on_turns_about_z():
@@ -220,7 +231,7 @@ def test_reorient_reports_each_sensing_on_turns_about_z():
   assert result.returncode == 0, result.stderr[-3000:]
   report = json.loads(result.stdout.strip().splitlines()[-1])
   assert set(report['sensing']) == set(sequencer_module.SENSING)
-  assert report['runs'] == dict(z=sequencer_module.default_run('sphere', 'z'))
+  assert report['runs'] == dict(z=sequencer_module.pair('sphere', ROOT)['z'])
   assert not report['mirrored'] and not report['lift']  # The sphere's own options.
   evaluation = json.load(open(os.path.join(ROOT, report['runs']['z'], 'evaluation.json')))
   assert report['rates_rad_per_s']['z'] == pytest.approx(

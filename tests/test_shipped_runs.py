@@ -1,77 +1,59 @@
-"""The shipped policies still do what they were shipped for on today's task: a change
-to the model, the observations or the loader that broke one would fail here.
+"""Every shipped run still does what its evaluation.json records, on today's task.
 
-Every run directory `runs/gait_<object>_<axis>[_fixed]` with an `evaluation.json` is
-a shipped run. Each is evaluated as shipped, from its own initial states (SGS, or the
-fixed grasp for a baseline), for one episode of a fixed seed. A policy gaits; a
-baseline, trained from one grasp, turns it as far as a twist goes for as long as
-its training episodes lasted (what it does after them it never learned). The runs
-a re-orientation takes its policies from (`sequencer.default_run`) are there, and
-those that are not shipped runs gait like them."""
+Each run under runs/ with an `evaluation.json` (what the docs cite: the axis
+policies, the fixed-start baselines, no_qd, the ablations, the stages, the
+seeds and the re-orientation pairs) is evaluated as `agents/evaluate.py` does,
+on the default evaluation seed, for `EPISODES` episodes, from the initial
+states its file was made from. A change to the model, the observations or the
+loader that broke a policy fails here.
+
+The tolerance is the recorded episodes' own spread: the fresh episodes' mean
+radians must not fall more than three standard errors (the recorded standard
+deviation, at least `MIN_SPREAD_RAD`, over the square root of `EPISODES`)
+below the recorded mean, and their drops must be at least one in a thousand
+likely at the recorded drop rate (at least one of its episodes).
+"""
 
 import json
 import math
-import os
-import re
+import pathlib
 
+import numpy as np
 import pytest
 
-from agents import sequencer
-from dmgait import objects
+from agents.ppo import evaluation
 from tests import test_run_ppo
 
-RUNS = os.path.join(test_run_ppo.ROOT, 'runs')
-SHIPPED = sorted(name for name in os.listdir(RUNS)
-                 if re.fullmatch(r'gait_[a-z]+_[xyz](_fixed)?', name)
-                 and os.path.isfile(os.path.join(RUNS, name, 'evaluation.json')))
-REORIENTING = sorted({sequencer.default_run(shape, axis)
-                      for shape in objects.SHAPES for axis in ('z', 'x')})
-# By fingertips alone, more than an in-grasp motion can turn: a full turn about
-# z (gaiting), half a turn about x or y (pivoting); and the regrasps that make it.
-THRESHOLDS = dict(z=(2 * math.pi, 20), x=(math.pi, 5), y=(math.pi, 5))
-# The episode's seed; evaluate.py's own (1000) where not given. The cylinder's pivot
-# drops 10 % of its episodes and stalls in some more, the first of seed 1000 among them
-# (docs/results.md): its test episode is the first of the next seed.
-SEEDS = dict(gait_cylinder_x=1001)
+RUNS = pathlib.Path(test_run_ppo.ROOT) / 'runs'
+EPISODES = 3
+SEED = 1000  # agents/evaluate.py's.
+MIN_SPREAD_RAD = 0.1
+# Each recorded evaluation, and the initial states it was made from (the run's own).
+RECORDED = {'evaluation.json': None, 'evaluation_sgs_starts.json': 'sgs'}
+EVALUATIONS = sorted(
+    str(path.relative_to(RUNS)) for name in RECORDED for path in RUNS.rglob(name)
+    if (path.parent / 'config.json').is_file())
 
 
-def test_the_shipped_runs_are_found():
-  assert {'gait_sphere_z', 'gait_sphere_z_fixed'} <= set(SHIPPED)
+def test_every_kind_of_shipped_run_is_checked():
+  homes = {path.split('/')[0] for path in EVALUATIONS}
+  assert {'gait_sphere_z', 'gait_cube_x', 'fixed', 'no_qd', 'ablations', 'stages', 'seeds',
+          'reorient'} <= homes
 
 
-def test_every_reorientation_run_is_there():
-  for run in REORIENTING:
-    assert os.path.isfile(os.path.join(test_run_ppo.ROOT, run, 'evaluation.json')), run
+def _binomial_tail(k, n, p):
+  """P(X >= k) for X ~ Binomial(n, p)."""
+  return sum(math.comb(n, i) * p ** i * (1 - p) ** (n - i) for i in range(k, n + 1))
 
 
-def _evaluated(run_name, init):
-  result = test_run_ppo.run('evaluate.py', '--run', os.path.join(RUNS, run_name),
-                            '--init', init, '--episodes', '1', '--json',
-                            '--seed', str(SEEDS.get(run_name, 1000)))
-  assert result.returncode == 0, result.stderr[-3000:]
-  return json.loads(result.stdout.strip().splitlines()[-1])
-
-
-@pytest.mark.parametrize('run_name', sorted(
-    {n for n in SHIPPED if not n.endswith('_fixed')}
-    | {os.path.relpath(r, 'runs') for r in REORIENTING}))
-def test_shipped_policy_turns_its_object_by_regrasping(run_name):
-  axis = re.match(r'gait_[a-z]+_([xyz])', run_name).group(1)
-  metrics = _evaluated(run_name, 'sgs')
-  radians, regrasps = THRESHOLDS[axis]
-  assert metrics['drop_rate'] == 0.0
-  assert metrics['rotation_fingertips_rad_median'] > radians
-  # ... by stepping the fingertips round it (the scripted gait makes 45 in 30 s).
-  assert metrics['regrasps_median'] >= regrasps
-
-
-@pytest.mark.parametrize('run_name', [n for n in SHIPPED if n.endswith('_fixed')])
-def test_shipped_baseline_turns_its_grasp_for_as_long_as_it_trained(run_name):
-  settings = json.load(open(os.path.join(RUNS, run_name, 'config.json')))
-  trained = settings['ppo'].get('training_episode_seconds') or 30.0
-  metrics = _evaluated(run_name, 'fixed')
-  held = metrics['time_to_drop_s_mean'] or 30.0
-  assert held > trained
-  # Further than the grasp turns by itself (zero action: nothing).
-  mark = max((t for t in metrics['rotation_rad_median_by_time'] if float(t) <= trained), key=float)
-  assert metrics['rotation_rad_median_by_time'][mark] > 1.0
+@pytest.mark.parametrize('path', EVALUATIONS)
+def test_shipped_run_does_what_its_evaluation_records(path):
+  recorded = json.loads((RUNS / path).read_text())
+  fresh, _ = evaluation.evaluate_run(RUNS / path.rsplit('/', 1)[0], EPISODES, SEED,
+                                     init=RECORDED[path.rsplit('/', 1)[1]])
+  spread = max(float(np.std(recorded['episode_rotation_rad'], ddof=1)), MIN_SPREAD_RAD)
+  floor = recorded['rotation_rad_mean'] - 3 * spread / math.sqrt(EPISODES)
+  assert fresh['rotation_rad_mean'] >= floor, (fresh['episode_rotation_rad'], floor)
+  drops = sum(fresh['episode_dropped'])
+  rate = max(recorded['drop_rate'], 1 / recorded['episodes'])
+  assert _binomial_tail(drops, EPISODES, rate) >= 1e-3, (drops, recorded['drop_rate'])

@@ -54,15 +54,19 @@ def report(episodes):
       time_to_drop_s_mean=float(np.mean(drops)) if drops else None,
       contacts_histogram=(contacts / max(contacts.sum(), 1)).round(4).tolist(),
       regrasps_median=float(np.median(regrasps)), regrasps_mean=float(np.mean(regrasps)),
-      divergences=sum(e['diverged'] for e in episodes))
+      divergences=sum(e['diverged'] for e in episodes),
+      # Each episode's, in order: what a statistic over seeds or a check against
+      # a fresh evaluation needs.
+      episode_rotation_rad=rotations.tolist(),
+      episode_dropped=[bool(e['dropped']) for e in episodes])
 
 
 def evaluate_run(run_dir, episodes, seed, task=None, checkpoint=None, init=None,
-                 sgs_sector_deg=None, video_seconds=0.0, camera='close', **task_overrides):
+                 video_seconds=0.0, camera='close', **task_overrides):
   """Evaluates a run's greedy policy on its task, or on `task` (another object or axis).
 
-  `task_overrides` are task options beyond the run's own (noise,
-  perturbation_force, perturbation_rate). Returns (result, frames): `report`'s
+  `task_overrides` are task options over the run's own (`loading.task_kwargs`).
+  Returns (result, frames): `report`'s
   numbers with what was evaluated, and the first episode's frames.
 
   Raises:
@@ -74,8 +78,6 @@ def evaluate_run(run_dir, episodes, seed, task=None, checkpoint=None, init=None,
   from dmgait import suite  # pylint: disable=g-import-not-at-top
   from agents.ppo import collection  # pylint: disable=g-import-not-at-top
   task = task or settings['task']
-  if sgs_sector_deg is not None:
-    settings = dict(settings, sgs_sector_deg=sgs_sector_deg)
   task_kwargs = loading.task_kwargs(settings, init, random=seed, **task_overrides)
   env = metrics.PhysicalMetrics(suite.load(
       'hand', task, task_kwargs=task_kwargs,

@@ -16,9 +16,7 @@ def elu(x):
 
   XLA's CPU loops compute expm1 several times slower than exp, and autodiff
   of jax.nn.elu evaluates it again for the derivative; the two agree to float32
-  rounding (`tests/test_layers.py`). With the 2-D products of `networks.py`
-  this took about a third off the 64-64 update's time (the README of commit
-  e3f6785, "A cheaper ELU and 2-D products").
+  rounding (`tests/test_layers.py`).
   """
   return jnp.where(x > 0, x, jnp.exp(jnp.minimum(x, 0.0)) - 1.0)
 

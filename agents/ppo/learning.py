@@ -180,9 +180,8 @@ class PPOLearner(core.Learner):
     """Takes another run's networks and normalisers as the start of this one.
 
     The policy's log std, the optimiser's state and the random key stay this
-    learner's own: a trained policy's noise has shrunk to almost nothing
-    (the sphere's entropy ends near -15, from 6), and a start that does not
-    explore again only repeats what it knew (docs/lab.md).
+    learner's own: a trained policy's noise has shrunk to almost nothing, and
+    a start that does not explore again only repeats what it knew.
     """
     params = jax.tree.map(jnp.asarray, saved['state'][0])
     params = dict(params, **{'~': dict(params['~'], log_std=self._state.params['~']['log_std'])})

@@ -1,6 +1,5 @@
 """Loads a trained run (config.json and a checkpoint) into a deterministic actor."""
 
-import dataclasses
 import json
 import math
 import pathlib
@@ -9,32 +8,40 @@ from agents.ppo import acting
 from agents.ppo import checkpoints
 from agents.ppo import config as config_module
 from agents.ppo import normalization
-from dmgait import task as task_module
 
 
-# Runs from before config.json recorded the physics trained with MuJoCo's
-# defaults (2 ms steps).
-PHYSICS_UNRECORDED = dataclasses.asdict(task_module.PhysicsOptions())
+# The task options training sets where the task's defaults are the paper's: a
+# penalty on a drop, and wider SGS sectors (radians) that stagger the fingers.
+TRAINING_TASK_KWARGS = dict(drop_penalty=50.0, sector=math.radians(120.0))
+# Options of training episodes alone: an evaluation leaves them at the task's defaults.
+TRAINING_ONLY = ('perturbation_force', 'perturbation_rate', 'sink_cost')
+
+
+def training_task_kwargs(task_kwargs):
+  """The task options a new run records: `task_kwargs` over `TRAINING_TASK_KWARGS`.
+
+  Raises:
+    ValueError: an unknown option or a bad value, as `suite.load` says.
+  """
+  from dmgait.suite import hand  # pylint: disable=g-import-not-at-top
+  defaults = dict(TRAINING_TASK_KWARGS)
+  if task_kwargs.get('init', 'sgs') != 'sgs':
+    defaults = {k: v for k, v in defaults.items() if k not in hand.SGS_ONLY}
+  return hand.recorded(hand.TaskOptions.of(dict(defaults, **task_kwargs)))
 
 
 def task_kwargs(settings, init=None, **overrides):
-  """The task options a run trained with (`init` another initial state)."""
-  init = init or settings['init']
-  kwargs = dict(init=init, observations=tuple(settings['observations']),
-                drop_penalty=settings.get('drop_penalty', 0.0),
-                physics=settings.get('physics', PHYSICS_UNRECORDED))
-  if 'action_scale' in settings:  # Older runs used the default.
-    kwargs['action_scale'] = settings['action_scale']
-  if init == 'sgs' and 'sgs_sector_deg' in settings:  # Older runs used the default.
-    kwargs['sector'] = math.radians(settings['sgs_sector_deg'])
+  """`suite.load`'s task_kwargs for evaluating a run: its record without `TRAINING_ONLY`.
+
+  `init`, where it is not the run's, starts episodes from those initial states
+  as a new run would draw them.
+  """
+  from dmgait.suite import hand  # pylint: disable=g-import-not-at-top
+  kwargs = {k: v for k, v in settings['task_kwargs'].items() if k not in TRAINING_ONLY}
+  if init and init != kwargs['init']:
+    kwargs = {k: v for k, v in kwargs.items() if k not in hand.SGS_ONLY}
+    kwargs = training_task_kwargs(dict(kwargs, init=init))
   return dict(kwargs, **overrides)
-
-
-def training_task_kwargs(settings, **overrides):
-  """The task options of a run's training episodes: its evaluation's, and its disturbances."""
-  return task_kwargs(settings, perturbation_force=settings.get('perturbation_force', 0.0),
-                     sink_cost=settings.get('sink_cost', 0.0),
-                     **overrides)
 
 
 # What shapes a run's networks and their inputs: a run can start from another's
@@ -46,28 +53,14 @@ def check_same_networks(source, settings):
   """Raises ValueError unless `settings` build the networks of `source`'s (settings, config, saved)."""
   theirs, config, _ = source
   plain = lambda value: list(value) if isinstance(value, (list, tuple)) else value
-  pairs = dict(observations=(theirs['observations'], settings['observations']),
+  pairs = dict(observations=(theirs['task_kwargs']['observations'],
+                            settings['task_kwargs']['observations']),
                **{key: (getattr(config, key), settings['ppo'][key]) for key in _NETWORK_SETTINGS})
   differ = [f'{key} {plain(a)} against {plain(b)}' for key, (a, b) in pairs.items()
             if plain(a) != plain(b)]
   if differ:
     raise ValueError(f'--init_from: the networks of its run ({theirs["task"]}) differ from '
                      'this run\'s: ' + '; '.join(differ))
-
-
-# Run settings that runs before commit 6b321f9 may record, with the values
-# that left them off (the code of those options is at commit e3f6785).
-_RETIRED_SETTINGS = dict(gait_fraction=0.0, explored_fraction=0.0)
-
-
-def retired_options(settings):
-  """The retired options a run's settings turned on (it cannot be resumed)."""
-  used = [k for k, off in _RETIRED_SETTINGS.items() if settings.get(k, off) != off]
-  used += [k for k, off in config_module.RETIRED.items()
-           if off is not None and settings['ppo'].get(k, off) != off]
-  if settings.get('clone', {}).get('episodes'):
-    used.append('clone_episodes')
-  return used
 
 
 def load_run(run_dir, checkpoint=None, missing_ok=False):

@@ -8,6 +8,7 @@ runs, one per observation set.
 
 from concurrent import futures
 import functools
+import json
 import multiprocessing
 
 import numpy as np
@@ -42,24 +43,25 @@ ABLATIONS = {
 }
 
 # The ablations are of the cube about z, the paper's hardest object, trained
-# the way the shipped cube policy was (docs/results.md): from scratch PPO
-# twists and holds the cube and the icosahedron (docs/lab.md), but finds the
-# sphere's gait, and the cube's from it. So each set is trained in stages, with the same
-# observations: the sphere, then the cube started from the sphere's last policy
-# (`run_ppo.py --init_from`). 8 M steps in all, the paper's cube click and more.
+# the way the shipped cube policy was: in stages with the same observations,
+# the sphere, then the cube started from the sphere's last policy
+# (`run_ppo.py --init_from`); 8 M steps in all.
 ABLATION_STAGES = (('gait_sphere_z', 5_000_000), ('gait_cube_z', 3_000_000))
 
-# Two sets are runs of their own: #1 (all feedback) is the shipped pair, and
-# #5 (no q_d) the pair that Figs. 7 and 8 compare with it.
-_NAMED_ABLATIONS = {1: '', 5: '_no_qd'}
+# Two sets are runs of their own: #1 (all feedback) is the shipped cube run, and
+# #5 (no q_d) the one that Figs. 7 and 8 compare with it.
+_NAMED_ABLATIONS = {1: 'gait_cube_z', 5: 'no_qd/gait_cube_z'}
 
 
 def ablation_runs(number):
-  """Ablation `number`'s stages: (run directory under runs/, task, steps) each, in order."""
-  if number in _NAMED_ABLATIONS:
-    return [(f'{task}{_NAMED_ABLATIONS[number]}', task, steps) for task, steps in ABLATION_STAGES]
+  """Ablation `number`'s stages as trained anew: (run directory under runs/, task, steps) each."""
   return [(f'ablations/{number}/{task.split("_")[1]}', task, steps)
           for task, steps in ABLATION_STAGES]
+
+
+def ablation_run(number):
+  """Ablation `number`'s last stage under runs/; its config.json names the stage before."""
+  return _NAMED_ABLATIONS.get(number) or ablation_runs(number)[-1][0]
 
 
 def ablation_commands(number):
@@ -67,9 +69,9 @@ def ablation_commands(number):
   commands, before = [], None
   for run, task, steps in ablation_runs(number):
     start = f' --init_from runs/{before}' if before else ''
-    commands.append(f'python agents/run_ppo.py --task {task} --observations '
-                    f'{",".join(ABLATIONS[number])}{start} --num_steps {steps} '
-                    f'--run_dir runs/{run}')
+    observations = json.dumps(dict(observations=list(ABLATIONS[number])))
+    commands.append(f"python agents/run_ppo.py --task {task} --task_kwargs '{observations}'"
+                    f'{start} --num_steps {steps} --run_dir runs/{run}')
     before = run
   return commands
 

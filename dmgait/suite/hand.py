@@ -19,7 +19,7 @@ AXES = collections.OrderedDict(
     x=(1.0, 0.0, 0.0), y=(0.0, 1.0, 0.0), z=(0.0, 0.0, 1.0))
 INITIALIZERS = ('sgs', 'fixed')
 NOISE_KEYS = ('q', 'q_d', 'c', 't_n')
-_SGS_ONLY = ('bank_size', 'cache_dir', 'sector')  # Options of the sampler alone.
+SGS_ONLY = ('bank_size', 'cache_dir', 'sector')  # Options of the sampler alone.
 
 
 @dataclasses.dataclass(frozen=True)
@@ -27,31 +27,22 @@ class TaskOptions:
   """Every option of a hand task (`suite.load`'s `task_kwargs`), checked here.
 
   Attributes:
-    init: 'sgs' (Stable Grasp Sampling) or 'fixed' (all five fingertips).
-    observations: the components of eq. 1 the policy sees, a non-empty subset
-      of q, q_d, c, t_n, n_hat.
-    noise: observation noise, a dict with any of q (rad), q_d (rad), c (m) and
-      t_n (relative) as keys and Gaussian standard deviations as values.
-    perturbation_force: random force on the object (N); 0 for none.
-    perturbation_rate: how often the force is redrawn (Hz).
-    drop_penalty: subtracted from the reward of the step that drops the
-      object; 0 is the paper's eq. 2, and a positive penalty removes its
-      incentive to end an episode early (docs/lab.md).
-    sink_cost: reward lost per control step per metre the object is below
-      the grasp centre; 0 for none.
-    action_scale: set-point change (rad) per control step at action 1.
-    log_observables: add the reward's inputs and the object's state to the
-      observation, for logging (the policy must not read them).
-    random: seed or `np.random.RandomState` of every episode's random choices.
-    physics: the step and solver settings, `task.PhysicsOptions` or a dict of
-      some of their fields; None for the default, `task.PHYSICS`.
-    settle_time: how long (s) a grasp settles before it is kept; None for
-      the initializer's default.
-    bank_size: with sgs, how many grasps the bank holds.
-    cache_dir: with sgs, where banks are kept.
-    sector: with sgs, the width (rad) of each finger's sector of the annulus.
-    targets: the reorient tasks' target orientations, one of
-      `reorientation.TARGETS`; None for 'uniform'.
+    init: 'sgs' (Stable Grasp Sampling, the default) or 'fixed' (all five fingertips).
+    observations: the components of eq. 1 the policy sees; default all of q, q_d, c, t_n, n_hat.
+    noise: Gaussian observation noise, {q (rad), q_d (rad), c (m), t_n (relative): std}; none.
+    perturbation_force: a random force on the object (N); default 0, none.
+    perturbation_rate: how often the force is redrawn (Hz); default 10.
+    drop_penalty: subtracted from the reward of the step that drops the object; default 0, eq. 2.
+    sink_cost: reward lost per step per metre the object is below the grasp centre; default 0.
+    action_scale: set-point change (rad) per control step at action 1; default 0.05.
+    log_observables: add the reward's inputs and the object's state to the observation; False.
+    random: seed or `np.random.RandomState` of every episode's random choices; default None.
+    physics: `task.PhysicsOptions`, or a dict of some of its fields; default `task.PHYSICS`.
+    settle_time: how long (s) a grasp settles before it is kept; default 0.5.
+    bank_size: with sgs, how many grasps the bank holds; default 1000.
+    cache_dir: with sgs, where banks are kept; default grasps/ in $DMGAIT_CACHE or ~/.cache/dmgait.
+    sector: with sgs, each finger's sector of the annulus (rad); default 40 degrees.
+    targets: the reorient tasks' target orientations, one of `reorientation.TARGETS`; 'uniform'.
   """
   init: str = 'sgs'
   observations: tuple = tuple(task_module.OBSERVATION_COMPONENTS)
@@ -109,7 +100,7 @@ class TaskOptions:
                        f'got {self.perturbation_force} and {self.perturbation_rate}.')
     if self.settle_time is not None and not self.settle_time > 0:
       raise ValueError(f'settle_time must be > 0 (s), got {self.settle_time}.')
-    sgs_only = [name for name in _SGS_ONLY if getattr(self, name) is not None]
+    sgs_only = [name for name in SGS_ONLY if getattr(self, name) is not None]
     if self.init == 'fixed' and sgs_only:
       raise ValueError(f'{", ".join(sgs_only)}: not options for init=\'fixed\', which '
                        'takes settle_time only (bank_size, cache_dir and sector are SGS\'s).')
@@ -124,6 +115,15 @@ class TaskOptions:
 
 
 TASK_OPTIONS = tuple(field.name for field in dataclasses.fields(TaskOptions))
+# Options of one process, not of the task: a run's record leaves them out.
+UNRECORDED = ('random', 'log_observables', 'cache_dir')
+
+
+def recorded(options):
+  """`options` (a `TaskOptions`) as the JSON a run records; `TaskOptions.of` takes it back."""
+  values = {name: getattr(options, name) for name in TASK_OPTIONS if name not in UNRECORDED}
+  return dict(values, observations=list(options.observations),
+              physics=dataclasses.asdict(options.physics))
 
 
 def _entities(shape, axis, options):
@@ -135,7 +135,7 @@ def _entities(shape, axis, options):
       contact_position_noise=noise.get('c', 0.0),
       contact_force_noise=noise.get('t_n', 0.0))
   obj = objects.Object(shape)
-  given = {name: getattr(options, name) for name in ('settle_time',) + _SGS_ONLY
+  given = {name: getattr(options, name) for name in ('settle_time',) + SGS_ONLY
            if getattr(options, name) is not None}
   if options.init == 'sgs':
     initializer = initializers.StableGraspSampler(hand, obj, axis, **given)
