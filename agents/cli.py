@@ -1,6 +1,7 @@
 """What the commands in agents/ share: one-line errors, and task options from a flag."""
 
 import json
+import pathlib
 import sys
 
 
@@ -8,6 +9,19 @@ def fail(message):
   """A one-line error and exit status 2, not a traceback."""
   print(f'error: {message}', file=sys.stderr)
   sys.exit(2)
+
+
+def check_counts(**counts):
+  """A one-line error unless every count given (a flag's name: its value) is at least 1."""
+  for name, value in counts.items():
+    if value < 1:
+      fail(f'--{name} must be at least 1, got {value}')
+
+
+def check_output(path, flag):
+  """A one-line error, before any work, unless `path` can be written: its directory exists."""
+  if path and not pathlib.Path(path).resolve().parent.is_dir():
+    fail(f'{flag} {path}: no directory {pathlib.Path(path).resolve().parent} to write it in')
 
 
 def task_kwargs(text, flag='--task_kwargs'):

@@ -41,6 +41,8 @@ def main(argv):
   del argv  # Unused.
   if not _RUN.value:
     cli.fail('--run is required: a run directory written by agents/run_ppo.py')
+  cli.check_counts(episodes=_EPISODES.value)
+  cli.check_output(_VIDEO.value, '--video')
   try:
     result, frames = evaluation.evaluate_run(
         _RUN.value, _EPISODES.value, _SEED.value, task=_TASK.value,

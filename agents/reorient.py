@@ -186,6 +186,8 @@ def print_table(result):
 def main(argv):
   del argv  # Unused.
   shape = _OBJECT.value
+  cli.check_counts(episodes=_EPISODES.value)
+  cli.check_output(_VIDEO.value, '--video')
   unknown = set(_SENSING.value) - set(sequencer_module.SENSING)
   if unknown or not _SENSING.value:
     cli.fail(f'--sensing takes {", ".join(sequencer_module.SENSING)}, got {_SENSING.value}')

@@ -10,6 +10,7 @@ the fields of `agents/ppo/config.py`'s PPOConfig, which documents each.
 
 import os
 import pathlib
+import sys
 
 from agents import cli  # First: importing agents sets the process's defaults.
 from absl import app
@@ -42,6 +43,7 @@ def make_config(axis):
 def main(argv):
   del argv  # Unused.
   run_dir = pathlib.Path(_RUN_DIR.value or f'runs/{_TASK.value}')
+  cli.check_counts(num_workers=_NUM_WORKERS.value, checkpoint_every=_CHECKPOINT_EVERY.value)
   try:
     if _RESUME.value:
       run = training.resume(run_dir, _NUM_STEPS.value)
@@ -49,9 +51,15 @@ def main(argv):
       run = training.new(run_dir, _TASK.value, cli.task_kwargs(_TASK_KWARGS.value), _SEED.value,
                          _NUM_STEPS.value, _NUM_WORKERS.value, _INIT_FROM.value)
     builder = training.prepare(run, make_config)
-    training.train(run, builder, _RAY_ADDRESS.value, _CHECKPOINT_EVERY.value)
+    stopped = training.train(run, builder, _RAY_ADDRESS.value, _CHECKPOINT_EVERY.value)
   except training.RunError as e:
     cli.fail(e)
+  except KeyboardInterrupt:
+    cli.fail(f'interrupted: {run_dir} goes on from its last checkpoint with --resume')
+  if stopped is not None:
+    print(f'interrupted: checkpointed iteration {stopped}; go on with python agents/run_ppo.py '
+          f'--run_dir {run_dir} --resume', file=sys.stderr)
+    sys.exit(130)
 
 
 if __name__ == '__main__':

@@ -29,7 +29,7 @@ def test_a_run_on_a_two_node_cluster_collects_on_both_and_checkpoints(tmp_path, 
 
 
 def test_more_workers_than_the_cluster_has_cpus_is_one_line_error(tmp_path, two_nodes):
-  test_run_ppo._one_line_error(  # pylint: disable=protected-access
+  test_run_ppo.one_line_error(
       test_run_ppo.run('run_ppo.py', '--ray_address', two_nodes, '--num_workers', '3',
                        '--run_dir', str(tmp_path / 'run'), *test_run_ppo.TINY),
       '3 workers need 3 CPUs', 'has 2')
@@ -41,5 +41,5 @@ def test_more_workers_than_the_cluster_has_cpus_is_one_line_error(tmp_path, two_
 def test_a_cluster_that_is_not_there_is_a_one_line_error(tmp_path, address, fragment):
   result = test_run_ppo.run('run_ppo.py', '--ray_address', address, '--run_dir',
                             str(tmp_path / 'run'), *test_run_ppo.TINY)
-  test_run_ppo._one_line_error(result, fragment)  # pylint: disable=protected-access
+  test_run_ppo.one_line_error(result, fragment)  # pylint: disable=protected-access
   assert result.returncode == 2

@@ -1,5 +1,5 @@
 """Faults a long run survives: a diverging simulation, a killed worker, kill -9 of the
-whole run at random moments, and a Ray cluster of two nodes on 127.0.0.1."""
+whole run at random moments, Ctrl-C, and a second run into its directory."""
 
 import os
 import random
@@ -12,6 +12,7 @@ import jax
 import numpy as np
 import pytest
 
+from agents.ppo import checkpoints
 from agents.ppo import collection
 from agents.ppo import config as config_module
 from agents.ppo import networks
@@ -154,3 +155,49 @@ def test_a_run_stopped_before_its_first_checkpoint_starts_again_on_resume(tmp_pa
   rows = test_run_ppo.rows(run_dir)
   assert [r['env_steps'] for r in rows] == [r['env_steps'] for r in expected]
   assert [r['loss'] for r in rows] == [r['loss'] for r in expected]
+
+
+def test_ctrl_c_checkpoints_its_iteration_and_resume_continues_the_run_exactly(
+    tmp_path, uninterrupted):
+  run_dir = tmp_path / 'run'
+  args = ['--num_steps', '3072', *ARGS, '--checkpoint_every', '100']
+  process = _start(run_dir, *args)
+  _wait_for_rows(run_dir, 2, process)
+  os.killpg(process.pid, signal.SIGINT)  # What a terminal's Ctrl-C sends.
+  _, stderr = process.communicate(timeout=300)
+  assert process.returncode == 130, stderr[-3000:]
+  assert 'Traceback' not in stderr
+  stopped = len(test_run_ppo.rows(run_dir))
+  last = stderr.strip().splitlines()[-1]
+  assert f'checkpointed iteration {stopped}; ' in last and f'--run_dir {run_dir} --resume' in last
+  assert checkpoints.list_checkpoints(run_dir / 'checkpoints')[-1].name == (
+      f'checkpoint_{stopped:07d}.pkl')
+  process = _start(run_dir, '--resume', *args)
+  _, stderr = process.communicate(timeout=300)
+  assert process.returncode == 0, stderr[-3000:]
+  _assert_same_rows(test_run_ppo.rows(run_dir), uninterrupted)
+
+
+def test_one_run_owns_its_directory_and_a_killed_one_leaves_it_free(tmp_path):
+  run_dir = tmp_path / 'run'
+  args = ['--num_workers', '1', *test_run_ppo.TINY]
+  first = _start(run_dir, '--num_steps', '1000000', *args)
+  _wait_for_rows(run_dir, 2, first)
+  for more in (['--resume'], []):
+    test_run_ppo.one_line_error(
+        test_run_ppo.run('run_ppo.py', '--run_dir', str(run_dir), *more, *args),
+        f'belongs to a run in progress (pid {first.pid} on')
+  os.killpg(first.pid, signal.SIGKILL)
+  first.wait()
+  # What a killed run leaves: its lock file, a file half written, half a row.
+  (run_dir / 'checkpoints' / 'checkpoint_0000099.pkl3fz8.tmp').write_bytes(b'half')
+  rows = test_run_ppo.rows(run_dir)
+  with open(run_dir / 'metrics.csv', 'a') as f:
+    f.write(f'{len(rows) + 1},12')
+  result = test_run_ppo.run('run_ppo.py', '--run_dir', str(run_dir), '--resume',
+                            '--num_steps', '1', *args)
+  assert result.returncode == 0, result.stderr[-3000:]
+  assert not list(run_dir.glob('**/*.tmp'))
+  kept = test_run_ppo.rows(run_dir)
+  assert [int(r['iteration']) for r in kept] == list(range(1, len(kept) + 1))
+  assert len(kept) >= len(rows) - 1 and all(None not in r.values() for r in kept)

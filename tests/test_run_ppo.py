@@ -142,7 +142,7 @@ def test_a_run_with_wide_sectors_an_action_scale_physics_pushes_and_a_sink_cost_
   assert result.returncode == 0, result.stderr[-3000:]
 
 
-def _one_line_error(result, *fragments):
+def one_line_error(result, *fragments):
   assert result.returncode != 0
   assert 'Traceback' not in result.stderr
   lines = [l for l in result.stderr.strip().splitlines() if l.startswith('error:')]
@@ -152,39 +152,49 @@ def _one_line_error(result, *fragments):
 
 
 def test_bad_input_gives_one_line_errors(tmp_path, trained_run):
-  _one_line_error(run('run_ppo.py', '--task', 'gait_cup_z', '--run_dir', str(tmp_path / 'a')),
+  one_line_error(run('run_ppo.py', '--task', 'gait_cup_z', '--run_dir', str(tmp_path / 'a')),
                   "Unknown task 'gait_cup_z'")
-  _one_line_error(run('run_ppo.py', '--task_kwargs', '{"observations": ["q", "speed"]}',
+  one_line_error(run('run_ppo.py', '--task_kwargs', '{"observations": ["q", "speed"]}',
                       '--run_dir', str(tmp_path / 'b')), "['speed']")
-  _one_line_error(run('run_ppo.py', '--task_kwargs', '{"action_scale": 0}', '--run_dir',
+  one_line_error(run('run_ppo.py', '--task_kwargs', '{"action_scale": 0}', '--run_dir',
                       str(tmp_path / 'f')), 'action_scale must be > 0')
-  _one_line_error(run('run_ppo.py', '--task_kwargs', '{"colour": 1}', '--run_dir',
+  one_line_error(run('run_ppo.py', '--task_kwargs', '{"colour": 1}', '--run_dir',
                       str(tmp_path / 'c')), "Unknown task_kwargs ['colour']")
-  _one_line_error(run('run_ppo.py', '--task_kwargs', 'init=fixed', '--run_dir',
+  one_line_error(run('run_ppo.py', '--task_kwargs', 'init=fixed', '--run_dir',
                       str(tmp_path / 'd')), '--task_kwargs must be a JSON object')
-  _one_line_error(run('run_ppo.py', '--task', 'gait_sphere_x', '--finger_shared', '--run_dir',
+  one_line_error(run('run_ppo.py', '--task', 'gait_sphere_x', '--finger_shared', '--run_dir',
                       str(tmp_path / 'g')), '--finger_shared needs a z-axis task')
-  _one_line_error(run('run_ppo.py', '--finger_index', '--nofinger_shared', '--run_dir',
+  one_line_error(run('run_ppo.py', '--finger_index', '--nofinger_shared', '--run_dir',
                       str(tmp_path / 'h')), 'finger_index needs the finger-shared policy')
-  _one_line_error(run('run_ppo.py', '--task', 'gait_sphere_y', '--finger_index', '--run_dir',
+  one_line_error(run('run_ppo.py', '--task', 'gait_sphere_y', '--finger_index', '--run_dir',
                       str(tmp_path / 'i')), 'finger_index needs the finger-shared policy')
-  _one_line_error(run('run_ppo.py', '--policy_lag', '2', '--run_dir', str(tmp_path / 'j')),
+  one_line_error(run('run_ppo.py', '--policy_lag', '2', '--run_dir', str(tmp_path / 'j')),
                   'policy_lag must be 0 (collect, then learn) or 1')
-  _one_line_error(run('run_ppo.py', '--task_kwargs', '{"physics": {"timestep": 0.003}}',
+  one_line_error(run('run_ppo.py', '--task_kwargs', '{"physics": {"timestep": 0.003}}',
                       '--run_dir', str(tmp_path / 'k')), 'physics timestep must divide')
-  _one_line_error(run('run_ppo.py', '--resume', '--run_dir', str(tmp_path / 'missing')),
+  one_line_error(run('run_ppo.py', '--resume', '--run_dir', str(tmp_path / 'missing')),
                   'no run directory')
-  _one_line_error(run('evaluate.py', '--run', str(tmp_path / 'missing')), 'no run directory')
+  one_line_error(run('evaluate.py', '--run', str(tmp_path / 'missing')), 'no run directory')
+  one_line_error(run('run_ppo.py', '--num_workers', '0', '--run_dir', str(tmp_path / 'l')),
+                 '--num_workers must be at least 1, got 0')
+  one_line_error(run('run_ppo.py', '--num_workers', '-1', '--run_dir', str(tmp_path / 'm')),
+                 '--num_workers must be at least 1, got -1')
+  assert not (tmp_path / 'l').exists()  # Refused before any work.
+  one_line_error(run('evaluate.py', '--run', str(trained_run), '--episodes', '0'),
+                 '--episodes must be at least 1, got 0')
+  one_line_error(run('evaluate.py', '--run', str(trained_run), '--video',
+                     str(tmp_path / 'missing' / 'a.mp4')), 'no directory')
+  one_line_error(run('reorient.py', '--episodes', '0'), '--episodes must be at least 1')
   # A run whose only checkpoint is corrupt.
   run_dir = tmp_path / 'corrupt'
   shutil.copytree(trained_run, run_dir)
   for checkpoint in (run_dir / 'checkpoints').iterdir():
     checkpoint.write_bytes(b'garbage')
-  _one_line_error(run('evaluate.py', '--run', str(run_dir)), 'corrupt')
-  _one_line_error(run('run_ppo.py', '--resume', '--run_dir', str(run_dir), *TINY), 'corrupt')
+  one_line_error(run('evaluate.py', '--run', str(run_dir)), 'corrupt')
+  one_line_error(run('run_ppo.py', '--resume', '--run_dir', str(run_dir), *TINY), 'corrupt')
   (run_dir / 'config.json').write_text('{not json')
-  _one_line_error(run('evaluate.py', '--run', str(run_dir)), 'config.json is corrupt')
-  _one_line_error(run('run_ppo.py', '--run_dir', str(run_dir), '--num_steps', '256', *TINY),
+  one_line_error(run('evaluate.py', '--run', str(run_dir)), 'config.json is corrupt')
+  one_line_error(run('run_ppo.py', '--run_dir', str(run_dir), '--num_steps', '256', *TINY),
                   'already holds a run')
 
 
@@ -240,12 +250,12 @@ def test_the_throughput_benchmark_reports_both_settings_and_their_ratio(policy_l
 
 
 def test_the_benchmark_refuses_bad_input_with_one_line_errors():
-  _one_line_error(run('benchmark_throughput.py', '--unroll_length', '100',
+  one_line_error(run('benchmark_throughput.py', '--unroll_length', '100',
                       '--num_minibatches', '32'),
                   'workers x unroll_length (100) must divide into 32 minibatches')
-  _one_line_error(run('benchmark_throughput.py', '--task', 'gait_cup_z'),
+  one_line_error(run('benchmark_throughput.py', '--task', 'gait_cup_z'),
                   "Unknown task 'gait_cup_z'")
-  _one_line_error(run('benchmark_throughput.py', '--task', 'gait_sphere_y', '--finger_shared'),
+  one_line_error(run('benchmark_throughput.py', '--task', 'gait_sphere_y', '--finger_shared'),
                   '--finger_shared needs a z-axis task', 'gait_sphere_y')
 
 
@@ -279,8 +289,8 @@ def test_a_run_started_from_another_takes_its_learner_and_records_it(tmp_path, t
   for a, b in zip(ours['learner']['observation_statistics'],
                   theirs['learner']['observation_statistics']):
     np.testing.assert_array_equal(a, b)
-  _one_line_error(run('run_ppo.py', '--task', 'gait_cube_z', '--run_dir', str(tmp_path / 'a'),
+  one_line_error(run('run_ppo.py', '--task', 'gait_cube_z', '--run_dir', str(tmp_path / 'a'),
                       '--init_from', str(source), *TINY[:-2], '--hidden_sizes', '16,16'),
                   'hidden_sizes [32, 32] against [16, 16]')
-  _one_line_error(run('run_ppo.py', '--run_dir', str(tmp_path / 'b'), '--init_from',
+  one_line_error(run('run_ppo.py', '--run_dir', str(tmp_path / 'b'), '--init_from',
                       str(tmp_path / 'missing'), *TINY), '--init_from: no run directory')

@@ -10,6 +10,8 @@ checkpoint collects exactly what the uninterrupted run would have.
 """
 
 import os
+import signal
+import threading
 import time
 
 from absl import logging
@@ -116,6 +118,9 @@ class Worker:
 
   def __init__(self, task, task_kwargs, config, seed, index, num_workers=1):
     os.environ.setdefault('MUJOCO_GL', 'osmesa')
+    # Ctrl-C is the learner's to handle: it finishes the iteration, so a worker goes on.
+    if threading.current_thread() is threading.main_thread():
+      signal.signal(signal.SIGINT, signal.SIG_IGN)
     self._seed, self._index = seed, index
     # A divergence ends its episode, which is counted; the worker goes on.
     environment_kwargs = dict(raise_exception_on_physics_error=False)

@@ -41,28 +41,32 @@ def iteration_row(progress, batches, learner_metrics, batch_size, seconds):
 
 
 class MetricsCSV(loggers.Logger):
-  """One row per iteration; on resume, rows after the checkpoint are dropped."""
+  """One row per iteration, appended; on resume, rows after the checkpoint are dropped.
+
+  The file is written whole once, atomically, when the run starts or
+  resumes; then each row is appended and synced. A row cut short by a kill
+  is dropped on resume with the others after the checkpoint.
+  """
 
   def __init__(self, path, resume_iteration=None):
     self._path = pathlib.Path(path)
     rows = []
     if resume_iteration is not None and self._path.exists():
-      # Columns this version no longer writes are dropped.
       rows = [{k: r.get(k, '') for k in COLUMNS} for r in read(self._path)
-              if int(r['iteration']) <= resume_iteration]
-    self._rows = rows
-    self._flush()
-
-  def write(self, data):
-    self._rows.append({k: data.get(k, '') for k in COLUMNS})
-    self._flush()
-
-  def _flush(self):
+              if None not in r.values() and int(r['iteration']) <= resume_iteration]
     out = io.StringIO()
     writer = csv.DictWriter(out, COLUMNS)
     writer.writeheader()
-    writer.writerows(self._rows)
+    writer.writerows(rows)
     atomic.write_bytes(self._path, out.getvalue().encode())
+
+  def write(self, data):
+    out = io.StringIO()
+    csv.DictWriter(out, COLUMNS).writerow({k: data.get(k, '') for k in COLUMNS})
+    with open(self._path, 'a', newline='') as f:
+      f.write(out.getvalue())
+      f.flush()
+      os.fsync(f.fileno())
 
   def close(self):
     pass

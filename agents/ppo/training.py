@@ -9,8 +9,12 @@ checkpoint exactly as if it had not stopped.
 
 import concurrent.futures
 import dataclasses
+import fcntl
 import json
+import os
 import pathlib
+import signal
+import socket
 import time
 
 from agents.ppo import builder as builder_module
@@ -22,10 +26,40 @@ from agents.ppo import run_logs
 from dmgait import atomic
 
 KEEP_CHECKPOINTS = 3
+LOCK = '.run.lock'
 
 
 class RunError(Exception):
   """A run that cannot start or resume, and why."""
+
+
+def own(directory):
+  """Takes `directory` for this process alone, or raises RunError naming its owner.
+
+  The lock is the kernel's (flock), so it goes with the process however that
+  ends: a lock file left by a killed run is free. Once owned, the files a
+  killed run was writing (`*.tmp`) are removed. Returns the open lock file,
+  which must be kept.
+  """
+  directory = pathlib.Path(directory)
+  directory.mkdir(parents=True, exist_ok=True)
+  lock = open(directory / LOCK, 'a+')  # pylint: disable=consider-using-with
+  try:
+    fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+  except BlockingIOError:
+    lock.seek(0)
+    owner = lock.read().strip() or 'another process'
+    lock.close()
+    raise RunError(f'{directory} belongs to a run in progress ({owner}); wait for it to end '
+                   'or pass another --run_dir') from None
+  lock.seek(0)
+  lock.truncate()
+  lock.write(f'pid {os.getpid()} on {socket.gethostname()}, since '
+             f'{time.strftime("%Y-%m-%d %H:%M:%S")}\n')
+  lock.flush()
+  for stale in [*directory.glob('*.tmp'), *directory.glob('checkpoints/*.tmp')]:
+    stale.unlink()
+  return lock
 
 
 @dataclasses.dataclass
@@ -36,20 +70,22 @@ class Run:
   config: config_module.PPOConfig = None
   saved: dict = None
   source: tuple = None  # (settings, config, saved) of the run it starts from.
+  lock: object = None  # This process's hold on the directory (`own`).
 
 
 def new(directory, task, task_kwargs, seed, num_steps, num_workers, init_from=None):
   """A new run's settings, checked; its PPO config is made once its task is built (`prepare`)."""
   directory = pathlib.Path(directory)
-  if checkpoints.list_checkpoints(directory / 'checkpoints'):
-    raise RunError(f'{directory} already holds a run; pass --resume or another --run_dir')
   try:
     recorded = loading.training_task_kwargs(task_kwargs)
   except ValueError as e:
     raise RunError(f'--task_kwargs: {e}') from None
+  lock = own(directory)
+  if checkpoints.list_checkpoints(directory / 'checkpoints'):
+    raise RunError(f'{directory} already holds a run; pass --resume or another --run_dir')
   settings = dict(task=task, seed=seed, num_steps=num_steps, num_workers=num_workers,
                   task_kwargs=recorded)
-  run = Run(directory, settings)
+  run = Run(directory, settings, lock=lock)
   if init_from:
     try:
       run.source = loading.load_run(init_from)
@@ -62,13 +98,16 @@ def new(directory, task, task_kwargs, seed, num_steps, num_workers, init_from=No
 
 def resume(directory, num_steps):
   """The run in `directory`, to go on from its last checkpoint up to `num_steps`."""
+  if not pathlib.Path(directory).is_dir():
+    raise RunError(f'cannot resume: no run directory {directory}')
+  lock = own(directory)
   try:
     # A run stopped before its first checkpoint starts again from its config.
     settings, config, saved = loading.load_run(directory, missing_ok=True)
   except checkpoints.CheckpointError as e:
     raise RunError(f'cannot resume: {e}') from None
   settings['num_steps'] = num_steps  # A resumed run may train longer.
-  return Run(pathlib.Path(directory), settings, config, saved)
+  return Run(pathlib.Path(directory), settings, config, saved, lock=lock)
 
 
 def prepare(run, make_config):
@@ -101,8 +140,29 @@ def prepare(run, make_config):
   return builder
 
 
+class Interrupted:
+  """SIGINT (Ctrl-C) asks the run to stop after the iteration under way; a second stops it now."""
+
+  def __init__(self):
+    self.asked = False
+    self._before = signal.signal(signal.SIGINT, self._ask)
+
+  def _ask(self, signum, frame):
+    if self.asked:
+      signal.signal(signal.SIGINT, self._before)
+      raise KeyboardInterrupt
+    self.asked = True
+
+  def restore(self):
+    signal.signal(signal.SIGINT, self._before)
+
+
 def train(run, builder, ray_address=None, checkpoint_every=20):
-  """Collects, learns and logs until the run's budget, checkpointing every few iterations."""
+  """Collects, learns and logs until the run's budget, checkpointing every few iterations.
+
+  Returns the iteration it stopped at if Ctrl-C stopped it (after a
+  checkpoint), else None.
+  """
   import ray  # pylint: disable=g-import-not-at-top
   from tqdm import tqdm  # pylint: disable=g-import-not-at-top
   settings, config, saved = run.settings, run.config, run.saved
@@ -136,7 +196,8 @@ def train(run, builder, ray_address=None, checkpoint_every=20):
   bar = tqdm(total=settings['num_steps'], initial=progress['env_steps'], unit='step',
              disable=None, dynamic_ncols=True)
   batch_size = settings['num_workers'] * config.unroll_length
-  while progress['env_steps'] < settings['num_steps']:
+  interrupted = Interrupted()
+  while progress['env_steps'] < settings['num_steps'] and not interrupted.asked:
     start = time.time()
     learner.step()
     seconds = time.time() - start
@@ -151,5 +212,7 @@ def train(run, builder, ray_address=None, checkpoint_every=20):
     if progress['iteration'] % checkpoint_every == 0:
       checkpoint()
   checkpoint()
+  interrupted.restore()
   bar.close()
   ray.shutdown()
+  return progress['iteration'] if interrupted.asked else None
