@@ -11,7 +11,7 @@ $(VENV)/.installed: setup.cfg pyproject.toml constraints.txt
 	  (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq libosmesa6)
 	test -x $(PYTHON) || python3 -m venv $(VENV)
 	$(PYTHON) -m pip install -q --upgrade pip
-	$(PYTHON) -m pip install -q -c constraints.txt -e '.[agents,dev]'
+	$(PYTHON) -m pip install -q -c constraints.txt -e '.[agents,gym,dev]'
 	touch $@
 
 # PPO on the default task (gait_sphere_z, 5 M steps); run again to resume it.
