@@ -19,9 +19,9 @@ from agents.ppo import builder as builder_module
 from agents.ppo import cluster
 from agents.ppo import config as config_module
 from agents.ppo import loading
-from agents.ppo import fingers
 from agents.ppo import run_logs
 from dmgait import suite
+from dmgait.policies import inputs
 
 _TASK = flags.DEFINE_string('task', 'gait_sphere_z', 'Task to train on.')
 _NUM_STEPS = flags.DEFINE_integer('num_steps', 1_000_000, 'Environment steps to run.')
@@ -34,7 +34,7 @@ def main(argv):
   del argv  # Unused.
   try:
     probe = suite.load('hand', _TASK.value, task_kwargs=loading.TRAINING_TASK_KWARGS)
-    config = config_module.from_flags(finger_shared=fingers.finger_shared_for(
+    config = config_module.from_flags(finger_shared=inputs.finger_shared_for(
         flags.FLAGS.finger_shared, probe.task.axis, _TASK.value))
     builder = builder_module.PPOBuilder(
         config, builder_module.environment_sizes(probe, config), _TASK.value,

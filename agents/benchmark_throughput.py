@@ -33,8 +33,8 @@ from agents.ppo import builder as builder_module
 from agents.ppo import cluster
 from agents.ppo import config as config_module
 from agents.ppo import loading
-from agents.ppo import fingers
 from dmgait import suite
+from dmgait.policies import inputs
 
 _TASK = flags.DEFINE_string('task', 'gait_sphere_z', 'Task to collect on.')
 _ITERATIONS = flags.DEFINE_integer('iterations', 5, 'Timed iterations per setting.')
@@ -103,7 +103,7 @@ def main(argv):
   try:
     probe = suite.load('hand', _TASK.value,
                        task_kwargs=loading.training_task_kwargs(dict(init='fixed')))
-    config = config_module.from_flags(finger_shared=fingers.finger_shared_for(
+    config = config_module.from_flags(finger_shared=inputs.finger_shared_for(
         flags.FLAGS.finger_shared, probe.task.axis, _TASK.value))
     for num_workers in (1, 2):
       config.check_batch(num_workers)

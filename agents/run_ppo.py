@@ -17,12 +17,12 @@ from absl import app
 from absl import flags
 
 from agents.ppo import config as config_module
-from agents.ppo import fingers
 from agents.ppo import training
+from dmgait.policies import inputs
 
 _TASK = flags.DEFINE_string('task', 'gait_sphere_z', 'Task of the hand domain.')
 _TASK_KWARGS = flags.DEFINE_string('task_kwargs', '{}', 'The task\'s options, as suite.load\'s task_kwargs in JSON, e.g. \'{"init": "fixed"}\'; training\'s own defaults are agents.ppo.loading.TRAINING_TASK_KWARGS.')
-_NUM_STEPS = flags.DEFINE_integer('num_steps', 5_000_000, 'Environment steps to train for.')
+_NUM_STEPS = flags.DEFINE_integer('num_steps', 5_000_000, 'Environment steps to train for, in all; with --resume, default the run\'s own.')
 _NUM_WORKERS = flags.DEFINE_integer('num_workers', os.cpu_count(), 'Ray workers collecting experience.')
 _SEED = flags.DEFINE_integer('seed', 0, 'Seed of the networks, the workers and their episodes.')
 _RUN_DIR = flags.DEFINE_string('run_dir', None, 'Where the run lives; default runs/<task>.')
@@ -36,17 +36,18 @@ flags.adopt_module_key_flags(config_module)  # PPO's flags in --help.
 
 def make_config(axis):
   """The PPOConfig of the flags, for a task about `axis`."""
-  return config_module.from_flags(finger_shared=fingers.finger_shared_for(
+  return config_module.from_flags(finger_shared=inputs.finger_shared_for(
       flags.FLAGS.finger_shared, axis, _TASK.value))
 
 
 def main(argv):
   del argv  # Unused.
   run_dir = pathlib.Path(_RUN_DIR.value or f'runs/{_TASK.value}')
-  cli.check_counts(num_workers=_NUM_WORKERS.value, checkpoint_every=_CHECKPOINT_EVERY.value)
+  cli.check_counts(num_steps=_NUM_STEPS.value, num_workers=_NUM_WORKERS.value,
+                   checkpoint_every=_CHECKPOINT_EVERY.value)
   try:
     if _RESUME.value:
-      run = training.resume(run_dir, _NUM_STEPS.value)
+      run = training.resume(run_dir, _NUM_STEPS.value if flags.FLAGS['num_steps'].present else None)
     else:
       run = training.new(run_dir, _TASK.value, cli.task_kwargs(_TASK_KWARGS.value), _SEED.value,
                          _NUM_STEPS.value, _NUM_WORKERS.value, _INIT_FROM.value)

@@ -7,6 +7,7 @@ os.environ.setdefault('MUJOCO_GL', 'osmesa')
 import pytest  # pylint: disable=g-import-not-at-top
 
 from dmgait import suite  # pylint: disable=g-import-not-at-top
+from tests import test_run_ppo  # pylint: disable=g-import-not-at-top
 
 # Small banks keep the suite fast; the full-size banks are exercised by the
 # benchmark and grasp_report commands.
@@ -41,3 +42,13 @@ def make_env():
   yield make
   for env in envs:
     env.close()
+
+
+@pytest.fixture(scope='session')
+def trained_run(tmp_path_factory):
+  """A tiny run of gait_sphere_z, 512 steps on one worker, that tests read and do not change."""
+  run_dir = tmp_path_factory.mktemp('trained') / 'run'
+  result = test_run_ppo.run('run_ppo.py', '--num_steps', '512', '--num_workers', '1',
+                            '--run_dir', str(run_dir), *test_run_ppo.TINY)
+  assert result.returncode == 0, result.stderr[-3000:]
+  return run_dir

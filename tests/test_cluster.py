@@ -3,9 +3,12 @@ by the real `ray start` with a token, and one-line errors for a cluster that is 
 there, refuses the token, or cannot place the workers."""
 
 import os
+import pathlib
+import shutil
 import socket
 import subprocess
 import sys
+import tempfile
 
 import pytest
 
@@ -27,14 +30,15 @@ def _free_port():
 
 
 @pytest.fixture(scope='module')
-def cli_cluster(tmp_path_factory):
+def cli_cluster():
   """A head node and a worker node of one CPU each, started by `ray start` as docs/training.md says.
 
   With a token, as a user's machine has once any Ray ran there; yields the
   address and the environment (its home) that holds the token. Its processes
   carry its own temp dir, so stopping them leaves any other Ray alone.
   """
-  root = tmp_path_factory.mktemp('cluster')
+  # Short: pytest's temp paths can pass the 107 bytes Ray's socket paths may have.
+  root = pathlib.Path(tempfile.mkdtemp(prefix='dmgait-ray-'))
   env = dict(os.environ, HOME=str(root / 'home'), PYTHONWARNINGS='ignore')
   ray = [os.path.join(os.path.dirname(sys.executable), 'ray')]
   subprocess.run(ray + ['get-auth-token', '--generate'], env=env, check=True,
@@ -52,6 +56,7 @@ def cli_cluster(tmp_path_factory):
     yield address, env
   finally:
     subprocess.run(['pkill', '-f', str(root / 'ray')], check=False)
+    shutil.rmtree(root, ignore_errors=True)
 
 
 def test_a_run_joins_a_cli_cluster_with_its_token_and_collects_on_both_nodes(
@@ -68,7 +73,7 @@ def test_a_run_joins_a_cli_cluster_with_its_token_and_collects_on_both_nodes(
   assert all(r['worker_nodes'] == '2' for r in rows)  # One worker on each node.
   assert all(r['episode_return'] != '' and r['loss'] != '' for r in rows)
   assert sorted(p.name for p in (run_dir / 'checkpoints').iterdir())[-1] == (
-      'checkpoint_0000003.pkl')
+      'checkpoint_0000003.npz')
 
 
 def test_more_workers_than_the_cluster_has_cpus_is_one_line_error(tmp_path, two_nodes):

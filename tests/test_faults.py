@@ -15,6 +15,7 @@ import pytest
 from agents.ppo import checkpoints
 from agents.ppo import collection
 from agents.ppo import config as config_module
+from agents.ppo import loading
 from agents.ppo import networks
 from agents.ppo import normalization
 from tests import test_run_ppo
@@ -171,7 +172,7 @@ def test_ctrl_c_checkpoints_its_iteration_and_resume_continues_the_run_exactly(
   last = stderr.strip().splitlines()[-1]
   assert f'checkpointed iteration {stopped}; ' in last and f'--run_dir {run_dir} --resume' in last
   assert checkpoints.list_checkpoints(run_dir / 'checkpoints')[-1].name == (
-      f'checkpoint_{stopped:07d}.pkl')
+      f'checkpoint_{stopped:07d}.npz')
   process = _start(run_dir, '--resume', *args)
   _, stderr = process.communicate(timeout=300)
   assert process.returncode == 0, stderr[-3000:]
@@ -190,12 +191,13 @@ def test_one_run_owns_its_directory_and_a_killed_one_leaves_it_free(tmp_path):
   os.killpg(first.pid, signal.SIGKILL)
   first.wait()
   # What a killed run leaves: its lock file, a file half written, half a row.
-  (run_dir / 'checkpoints' / 'checkpoint_0000099.pkl3fz8.tmp').write_bytes(b'half')
+  (run_dir / 'checkpoints' / 'checkpoint_0000099.npz3fz8.tmp').write_bytes(b'half')
   rows = test_run_ppo.rows(run_dir)
   with open(run_dir / 'metrics.csv', 'a') as f:
     f.write(f'{len(rows) + 1},12')
+  trained = loading.load_run(run_dir)[2]['env_steps']
   result = test_run_ppo.run('run_ppo.py', '--run_dir', str(run_dir), '--resume',
-                            '--num_steps', '1', *args)
+                            '--num_steps', str(trained + 256), *args)  # One iteration more.
   assert result.returncode == 0, result.stderr[-3000:]
   assert not list(run_dir.glob('**/*.tmp'))
   kept = test_run_ppo.rows(run_dir)

@@ -4,12 +4,11 @@ import jax
 import numpy as np
 import pytest
 
-from agents.ppo import acting
 from agents.ppo import collection
-from agents.ppo import fingers
 from agents.ppo import networks
-from agents.ppo import numpy_policy
 from dmgait import suite
+from dmgait.policies import inputs
+from dmgait.policies import numpy_networks
 
 KEYS = ('hand/fingertip_contact_forces', 'hand/fingertip_contact_normals',
         'hand/fingertip_contact_positions', 'hand/joint_positions', 'hand/joint_setpoints')
@@ -17,13 +16,13 @@ KEYS = ('hand/fingertip_contact_forces', 'hand/fingertip_contact_normals',
 
 def _turned(observation):
   """The observation of the hand turned by one finger: finger i's state is finger i+1's."""
-  step = fingers.AZIMUTHS[1]
+  step = inputs.AZIMUTHS[1]
   turn = np.array([[np.cos(step), -np.sin(step), 0], [np.sin(step), np.cos(step), 0],
                    [0, 0, 1]])
   turned = {}
   for key, value in observation.items():
-    block = np.roll(np.asarray(value).reshape(fingers.NUM_FINGERS, -1), 1, axis=0)
-    if key in fingers.VECTOR_KEYS:
+    block = np.roll(np.asarray(value).reshape(inputs.NUM_FINGERS, -1), 1, axis=0)
+    if key in inputs.VECTOR_KEYS:
       block = block @ turn.T
     turned[key] = block.reshape(np.shape(value))
   return turned
@@ -32,7 +31,7 @@ def _turned(observation):
 def test_the_azimuths_are_the_hands():
   env = suite.load('hand', 'gait_sphere_z')
   np.testing.assert_allclose(np.exp(1j * env.task.hand.finger_azimuths),
-                             np.exp(1j * fingers.AZIMUTHS), atol=1e-4)  # xml/hand.xml: 5 digits.
+                             np.exp(1j * inputs.AZIMUTHS), atol=1e-4)  # xml/hand.xml: 5 digits.
   assert collection.observation_keys(env) == KEYS
 
 
@@ -42,7 +41,7 @@ def test_every_finger_sees_the_fixed_grasp_alike():
   env = suite.load('hand', 'gait_sphere_z', task_kwargs=dict(init='fixed'))
   observation = env.reset().observation
   assert all(np.asarray(observation['hand/fingertip_contact_forces']) > 0)
-  rows = fingers.finger_rows(observation, KEYS)
+  rows = inputs.finger_rows(observation, KEYS)
   assert rows.shape == (5, 13)
   spread = np.abs(rows - rows.mean(axis=0)).max(axis=0)
   normals, positions = spread[1:4], spread[4:7]
@@ -57,10 +56,10 @@ def _policies(finger_shared, finger_index, observation):
   """A policy with a head moved away from its near-zero start, in haiku and in numpy."""
   nets = networks.make_networks(15, (32, 32), -1.0, finger_shared=finger_shared,
                                 finger_index=finger_index)
-  params = nets.init(jax.random.PRNGKey(3), acting.flatten(observation, KEYS, finger_shared))
+  params = nets.init(jax.random.PRNGKey(3), inputs.flatten(observation, KEYS, finger_shared))
   params = jax.tree.map(lambda p: p + 0.1 * np.random.RandomState(4).normal(size=p.shape),
                         params)
-  fast = numpy_policy.NumpyPolicy(params, finger_shared, finger_index)
+  fast = numpy_networks.NumpyPolicy(params, finger_shared, finger_index)
   assert fast.input_size == 65
   return nets, params, fast
 
@@ -72,8 +71,8 @@ def test_a_turned_hand_gets_the_turned_action_only_from_the_symmetric_policy(
   rng = np.random.RandomState(0)
   observation = {key: rng.normal(size=n) for key, n in zip(KEYS, (5, 15, 15, 15, 15))}
   nets, params, fast = _policies(finger_shared, finger_index, observation)
-  flat = acting.flatten(observation, KEYS, finger_shared)
-  turned = acting.flatten(_turned(observation), KEYS, finger_shared)
+  flat = inputs.flatten(observation, KEYS, finger_shared)
+  turned = inputs.flatten(_turned(observation), KEYS, finger_shared)
   means = [np.asarray(nets.apply(params, x)[0].loc) for x in (flat, turned)]
   for x, mean in zip((flat, turned), means):  # numpy and haiku agree.
     np.testing.assert_allclose(fast.mean(x), mean, rtol=1e-4, atol=1e-5)
@@ -95,7 +94,7 @@ def test_only_fingers_that_know_their_index_move_differently_in_a_symmetric_gras
   env = suite.load('hand', 'gait_sphere_z', task_kwargs=dict(init='fixed'))
   observation = {k: v for k, v in env.reset().observation.items() if k in KEYS}
   _, _, fast = _policies(True, finger_index, observation)
-  actions = fast.mean(acting.flatten(observation, KEYS, True)).reshape(5, 3)
+  actions = fast.mean(inputs.flatten(observation, KEYS, True)).reshape(5, 3)
   differ = np.abs(actions - actions.mean(axis=0)).max()
   assert (differ > 1e-3) == finger_index, differ
 
@@ -107,23 +106,23 @@ def test_the_policy_is_shared_by_default_exactly_where_the_symmetry_holds(domain
   axis = env.task.axis
   # A re-orientation starts from grasps about z and its policies are the gaits'.
   z_axis = task_name.endswith('_z') or task_name.startswith('reorient_')
-  assert fingers.finger_shared_for(None, axis, task_name) == z_axis
-  assert fingers.finger_shared_for(False, axis, task_name) is False
+  assert inputs.finger_shared_for(None, axis, task_name) == z_axis
+  assert inputs.finger_shared_for(False, axis, task_name) is False
   if z_axis:
-    assert fingers.finger_shared_for(True, axis, task_name) is True
+    assert inputs.finger_shared_for(True, axis, task_name) is True
   else:
     with pytest.raises(ValueError, match=f'needs a z-axis task.*{task_name}'):
-      fingers.finger_shared_for(True, axis, task_name)
+      inputs.finger_shared_for(True, axis, task_name)
 
 
 @pytest.mark.parametrize('finger_shared', [False, True])
 def test_the_actors_flattener_is_flatten(finger_shared):
   env = suite.load('hand', 'gait_sphere_z', task_kwargs=dict(random=1))
-  flattener = acting.Flattener(KEYS, finger_shared)
+  flattener = inputs.Flattener(KEYS, finger_shared)
   timestep = env.reset()
   for _ in range(5):  # States with and without contacts, after the first one built it.
     flat = flattener(timestep.observation)
-    np.testing.assert_allclose(flat, acting.flatten(timestep.observation, KEYS, finger_shared),
+    np.testing.assert_allclose(flat, inputs.flatten(timestep.observation, KEYS, finger_shared),
                                rtol=1e-12, atol=1e-15)
     timestep = env.step(np.full(15, 0.8))
   assert np.any(np.asarray(timestep.observation['hand/fingertip_contact_positions']))

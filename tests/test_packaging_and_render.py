@@ -1,8 +1,11 @@
-"""The wheel carries the MJCF; the render command writes a video (OSMesa)."""
+"""The wheel carries the MJCF and the policies; the render command writes a video (OSMesa)."""
 
+import json
 import os
+import re
 import subprocess
 import sys
+import textwrap
 import zipfile
 
 import imageio
@@ -21,31 +24,48 @@ def wheel(tmp_path_factory):
   return out / name
 
 
-def test_wheel_holds_the_mjcf(wheel):
+def test_wheel_holds_the_mjcf_and_the_policies(wheel):
   names = set(zipfile.ZipFile(wheel).namelist())
   expected = {'dmgait/xml/hand.xml', 'dmgait/xml/arena.xml', 'dmgait/xml/objects/common.xml'}
   expected |= {f'dmgait/xml/objects/{shape}.xml' for shape in
                ('sphere', 'cylinder', 'cube', 'icosahedron', 'dodecahedron')}
+  expected |= {'dmgait/policies/shipped/index.json', 'dmgait/policies/shipped/gait_cube_z.npz'}
   assert expected <= names
 
 
-def test_installed_wheel_loads_every_object_outside_the_checkout(wheel, tmp_path):
-  target = tmp_path / 'site'
-  subprocess.run([sys.executable, '-m', 'pip', 'install', '--no-deps', '-q',
-                  '--target', str(target), str(wheel)], check=True)
-  script = (
-      'import dmgait, dmgait.assets as a\n'
-      'from dmgait import suite\n'
-      'assert a.XML_DIR.is_relative_to(dmgait.__path__[0]), a.XML_DIR\n'
-      'for shape in ("sphere", "cylinder", "cube", "icosahedron", "dodecahedron"):\n'
-      '  env = suite.load("hand", f"gait_{shape}_x", task_kwargs={"init": "fixed"})\n'
-      '  env.reset(); env.close()\n'
-      'print(a.XML_DIR)\n')
-  env = dict(os.environ, PYTHONPATH=str(target))
-  result = subprocess.run([sys.executable, '-c', script], cwd=tmp_path, env=env,
-                          capture_output=True, text=True)
-  assert result.returncode == 0, result.stderr
-  assert str(target) in result.stdout
+def test_a_pip_user_runs_the_readmes_shipped_policy_in_a_clean_environment(wheel, tmp_path):
+  """The wheel and its dependencies in a new virtual environment: every object's MJCF from
+  the installed package, and the README's policy without JAX, Ray or agents/."""
+  venv = tmp_path / 'venv'
+  subprocess.run([sys.executable, '-m', 'venv', str(venv)], check=True)
+  python = str(venv / 'bin' / 'python')
+  subprocess.run([python, '-m', 'pip', 'install', '-q', '-c', os.path.join(ROOT, 'constraints.txt'),
+                  str(wheel)], check=True, capture_output=True)
+  readme = open(os.path.join(ROOT, 'README.md')).read()
+  (block,) = [b for b in re.findall(r'```python\n(.*?)```', readme, re.S) if 'policies' in b]
+  script = block + textwrap.dedent("""
+      import importlib.util, json, sys
+      assert importlib.util.find_spec('jax') is None  # Not installed: the wheel's own dependencies.
+      used = {m.split('.')[0] for m in sys.modules} & {'agents', 'haiku', 'ray', 'acme'}
+      assert not used, used
+      import dmgait.assets
+      assert dmgait.assets.XML_DIR.is_relative_to(sys.prefix), dmgait.assets.XML_DIR
+      for shape in ('sphere', 'cylinder', 'cube', 'icosahedron', 'dodecahedron'):
+        suite.load('hand', f'gait_{shape}_x', task_kwargs={'init': 'fixed'}).reset()
+      from dmgait import metrics
+      env = metrics.PhysicalMetrics(suite.load(
+          'hand', policy.task, task_kwargs=dict(policy.task_kwargs, random=0)))
+      timestep = env.reset()
+      while not timestep.last(): timestep = env.step(policy(timestep.observation))
+      print(json.dumps(dict(rotation_rad=env.summary()['rotation_rad'],
+                            available=policies.available())))
+      """)
+  result = subprocess.run([python, '-c', script], cwd=tmp_path, capture_output=True, text=True,
+                          env=dict(os.environ, MUJOCO_GL='osmesa'))
+  assert result.returncode == 0, result.stderr[-3000:]
+  summary = json.loads(result.stdout.strip().splitlines()[-1])
+  assert len(summary['available']) == 20
+  assert summary['rotation_rad'] > 5.0  # The cube's gait: about 29 rad in 30 s.
 
 
 def test_render_command_writes_a_video(tmp_path):

@@ -9,7 +9,7 @@ from agents.ppo import config as config_module
 from agents.ppo import learning
 from agents.ppo import networks
 from agents.ppo import normalization
-from agents.ppo import numpy_policy
+from dmgait.policies import numpy_networks
 
 
 def numpy_gae(rewards, ends, values, discount, lam):
@@ -109,7 +109,7 @@ def test_numpy_policy_matches_the_haiku_networks():
   params = nets.init(jax.random.PRNGKey(3), np.zeros(20))
   params = jax.tree.map(lambda p: p + 0.1 * np.random.RandomState(4).normal(size=p.shape),
                         params)  # Move the head away from its near-zero start.
-  fast = numpy_policy.NumpyPolicy(params)
+  fast = numpy_networks.NumpyPolicy(params)
   for seed in range(3):
     observation = np.random.RandomState(seed).normal(size=20)
     policy, value = nets.apply(params, observation)
@@ -125,7 +125,7 @@ def test_a_privileged_value_sees_what_the_policy_does_not():
   params = nets.init(jax.random.PRNGKey(3), np.zeros(28))
   params = jax.tree.map(lambda p: p + 0.1 * np.random.RandomState(4).normal(size=p.shape),
                         params)
-  fast = numpy_policy.NumpyPolicy(params)
+  fast = numpy_networks.NumpyPolicy(params)
   assert fast.input_size == 20
   observation = np.random.RandomState(0).normal(size=28)
   changed = observation.copy()

@@ -27,16 +27,6 @@ def run(script, *args):
                         env=dict(os.environ, PYTHONWARNINGS='ignore'))
 
 
-@pytest.fixture(scope='module')
-def trained_run(tmp_path_factory):
-  """A tiny run of gait_sphere_z, 512 steps on one worker, that tests read and do not change."""
-  run_dir = tmp_path_factory.mktemp('trained') / 'run'
-  result = run('run_ppo.py', '--num_steps', '512', '--num_workers', '1', '--run_dir',
-               str(run_dir), *TINY)
-  assert result.returncode == 0, result.stderr[-3000:]
-  return run_dir
-
-
 def rows(run_dir):
   with open(os.path.join(run_dir, 'metrics.csv'), newline='') as f:
     return list(csv.DictReader(f))
@@ -179,7 +169,15 @@ def test_bad_input_gives_one_line_errors(tmp_path, trained_run):
                  '--num_workers must be at least 1, got 0')
   one_line_error(run('run_ppo.py', '--num_workers', '-1', '--run_dir', str(tmp_path / 'm')),
                  '--num_workers must be at least 1, got -1')
-  assert not (tmp_path / 'l').exists()  # Refused before any work.
+  one_line_error(run('run_ppo.py', '--num_steps', '0', '--run_dir', str(tmp_path / 'n')),
+                 '--num_steps must be at least 1, got 0')
+  assert not (tmp_path / 'l').exists() and not (tmp_path / 'n').exists()  # Before any work.
+  # A resumed run keeps the budget it recorded (512 steps, all trained) unless given another.
+  done = shutil.copytree(trained_run, tmp_path / 'done')
+  one_line_error(run('run_ppo.py', '--resume', '--run_dir', str(done)),
+                 'has trained 512 of --num_steps 512')
+  one_line_error(run('run_ppo.py', '--resume', '--run_dir', str(done), '--num_steps', '256'),
+                 'give a larger --num_steps')
   one_line_error(run('evaluate.py', '--run', str(trained_run), '--episodes', '0'),
                  '--episodes must be at least 1, got 0')
   one_line_error(run('evaluate.py', '--run', str(trained_run), '--video',
@@ -271,13 +269,15 @@ def test_workers_start_without_jax():
 
 def test_a_run_started_from_another_takes_its_learner_and_records_it(tmp_path, trained_run):
   source, started = trained_run, tmp_path / 'cube'
-  result = run('run_ppo.py', '--task', 'gait_cube_z', '--num_steps', '0', '--num_workers', '1',
-               '--run_dir', str(started), '--init_from', str(source), *TINY)
+  # One iteration that learns nothing (a step size of 0): what it started from shows.
+  result = run('run_ppo.py', '--task', 'gait_cube_z', '--num_steps', '1', '--num_workers', '1',
+               '--run_dir', str(started), '--init_from', str(source), '--learning_rate', '0',
+               *TINY)
   assert result.returncode == 0, result.stderr[-2000:]
   _, _, theirs = loading.load_run(source)
   settings, _, ours = loading.load_run(started)
   assert settings['init_from'] == dict(run=str(source), task='gait_sphere_z', env_steps=512)
-  assert ours['env_steps'] == 0  # Its own steps count from the start.
+  assert ours['env_steps'] == 256  # Its own steps count from the start.
   mine, its = ours['learner']['state'][0], theirs['learner']['state'][0]
   for module in its:  # Its networks ...
     for name, value in its[module].items():
@@ -286,9 +286,9 @@ def test_a_run_started_from_another_takes_its_learner_and_records_it(tmp_path, t
   # ... with this run's initial exploration noise (it had learned its own).
   np.testing.assert_array_equal(mine['~']['log_std'], -1.0)
   assert not np.allclose(its['~']['log_std'], -1.0)
-  for a, b in zip(ours['learner']['observation_statistics'],
-                  theirs['learner']['observation_statistics']):
-    np.testing.assert_array_equal(a, b)
+  # Its normaliser, and this run's one batch on top.
+  assert ours['learner']['observation_statistics'][0] == (
+      theirs['learner']['observation_statistics'][0] + 256)
   one_line_error(run('run_ppo.py', '--task', 'gait_cube_z', '--run_dir', str(tmp_path / 'a'),
                       '--init_from', str(source), *TINY[:-2], '--hidden_sizes', '16,16'),
                   'hidden_sizes [32, 32] against [16, 16]')

@@ -10,11 +10,19 @@ learner's GAE can treat every episode end alike.
 from acme import core
 import numpy as np
 
-from agents.ppo import fingers
-from agents.ppo import numpy_policy
+from agents.ppo import normalization
+from dmgait.policies import inputs
+from dmgait.policies import numpy_networks
 
 # What an actor takes from its variable source (the learner) at every update.
 VARIABLE_NAMES = ('params', 'observation_statistics', 'return_statistics')
+
+
+def as_variables(values):
+  """Variables read back from a checkpoint, their statistics `RunningStatistics` again."""
+  statistics = lambda s: None if s is None else normalization.RunningStatistics(*s)
+  return dict(values, observation_statistics=statistics(values['observation_statistics']),
+              return_statistics=statistics(values['return_statistics']))
 
 
 class HeldVariables(core.VariableSource):
@@ -27,57 +35,13 @@ class HeldVariables(core.VariableSource):
     return [self.values[name] for name in names]
 
 
-def flatten(observation, keys, finger_shared=False):
-  """The networks' input: the named observations, flattened and concatenated.
-
-  With `finger_shared` the hand's observations come finger by finger, each in
-  its finger's frame (`agents/ppo/fingers.py`); privileged ones follow as they are.
-  """
-  if not finger_shared:
-    return np.concatenate([np.ravel(observation[k]) for k in keys])
-  hand = [k for k in keys if k.startswith('hand/')]
-  return np.concatenate([fingers.finger_rows(observation, hand).ravel()] +
-                        [np.ravel(observation[k]) for k in keys if k not in hand])
-
-
-class Flattener:
-  """`flatten` for one set of keys, at an actor's every step.
-
-  Turning vectors into the fingers' frames and reordering them by finger is
-  linear, so with `finger_shared` it is one product with a matrix made once
-  from `flatten` itself: a few microseconds a step instead of a dozen.
-  """
-
-  def __init__(self, keys, finger_shared=False):
-    self._keys, self._finger_shared = tuple(keys), finger_shared
-    self._matrix = None
-
-  def __call__(self, observation):
-    raw = np.concatenate([np.ravel(observation[k]) for k in self._keys])
-    if not self._finger_shared:
-      return raw
-    if self._matrix is None or self._matrix.shape[1] != raw.size:
-      self._matrix = self._linear_map(observation, raw.size)
-    return self._matrix @ raw
-
-  def _linear_map(self, observation, size):
-    shapes = [np.shape(observation[k]) for k in self._keys]
-    ends = np.cumsum([int(np.prod(shape)) for shape in shapes])
-    columns = []
-    for unit in np.eye(size):
-      parts = np.split(unit, ends[:-1])
-      columns.append(flatten({k: part.reshape(shape) for k, part, shape in
-                              zip(self._keys, parts, shapes)}, self._keys, True))
-    return np.stack(columns, axis=1)
-
-
 class PPOActor(core.Actor):
   """Samples from the Gaussian policy with seeded numpy noise."""
 
   def __init__(self, config, observation_keys, action_size, variable_source, seed,
                deterministic=False):
     self._config = config
-    self._flatten = Flattener(observation_keys, config.finger_shared)
+    self._flatten = inputs.Flattener(observation_keys, config.finger_shared)
     self._action_size = action_size
     self._source = variable_source
     self._rng = np.random.RandomState(seed)
@@ -133,7 +97,7 @@ class PPOActor(core.Actor):
     del wait  # Variables are always fetched synchronously.
     params, statistics, self._return_statistics = self._source.get_variables(
         VARIABLE_NAMES)
-    self._policy = numpy_policy.NumpyPolicy(params, self._config.finger_shared,
+    self._policy = numpy_networks.NumpyPolicy(params, self._config.finger_shared,
                                             self._config.finger_index)
     if self._deterministic:  # Acting alone needs only the policy's inputs.
       statistics = statistics.head(self._policy.input_size)

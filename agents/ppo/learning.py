@@ -171,7 +171,10 @@ class PPOLearner(core.Learner):
                 return_statistics=tuple(self._return_statistics))
 
   def restore(self, saved):
-    self._state = TrainingState(*jax.tree.map(jnp.asarray, tuple(saved['state'])))
+    """Takes `save()`'s state back, its arrays into this learner's own structure."""
+    leaves = jax.tree.leaves(saved['state'])
+    self._state = jax.tree.unflatten(jax.tree.structure(self._state),
+                                     [jnp.asarray(leaf) for leaf in leaves])
     self._observation_statistics = normalization.RunningStatistics(
         *saved['observation_statistics'])
     self._return_statistics = normalization.RunningStatistics(*saved['return_statistics'])

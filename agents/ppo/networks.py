@@ -7,8 +7,8 @@ import distrax
 import haiku as hk
 import jax.numpy as jnp
 
-from agents.ppo import fingers
 from agents.ppo import layers
+from dmgait.policies import inputs
 
 
 @dataclasses.dataclass(frozen=True)
@@ -24,16 +24,16 @@ def make_networks(action_size, hidden_sizes, initial_log_std, policy_input_size=
   The policy reads the first `policy_input_size` observation entries (all when
   None); the value reads all of them, privileged ones included. With
   `finger_shared` the policy's entries are the fingers' rows and one MLP gives
-  each finger's actions from its view (`agents/ppo/fingers.py`), with one log
+  each finger's actions from its view (`dmgait/policies/inputs.py`), with one log
   std per joint of a finger; `finger_index` adds the finger's index to its view.
   """
-  shared = fingers.NUM_FINGERS if finger_shared else 1
+  shared = inputs.NUM_FINGERS if finger_shared else 1
 
   def forward(observation):
     policy_input = observation[..., :policy_input_size]
     if finger_shared:
       rows = policy_input.reshape(policy_input.shape[:-1] + (shared, -1))
-      views = fingers.views(rows, jnp, finger_index)
+      views = inputs.views(rows, jnp, finger_index)
       # A row per sample and finger: the layers' products and their gradients
       # are then 2-D, which XLA runs without transposed copies of the batch.
       policy_input = views.reshape(-1, views.shape[-1])

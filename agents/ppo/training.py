@@ -17,6 +17,7 @@ import signal
 import socket
 import time
 
+from agents.ppo import acting
 from agents.ppo import builder as builder_module
 from agents.ppo import checkpoints
 from agents.ppo import cluster
@@ -96,8 +97,12 @@ def new(directory, task, task_kwargs, seed, num_steps, num_workers, init_from=No
   return run
 
 
-def resume(directory, num_steps):
-  """The run in `directory`, to go on from its last checkpoint up to `num_steps`."""
+def resume(directory, num_steps=None):
+  """The run in `directory`, to go on from its last checkpoint up to `num_steps`.
+
+  `num_steps` None keeps the budget the run recorded; a budget it has already
+  trained is refused.
+  """
   if not pathlib.Path(directory).is_dir():
     raise RunError(f'cannot resume: no run directory {directory}')
   lock = own(directory)
@@ -106,6 +111,11 @@ def resume(directory, num_steps):
     settings, config, saved = loading.load_run(directory, missing_ok=True)
   except checkpoints.CheckpointError as e:
     raise RunError(f'cannot resume: {e}') from None
+  done = saved['env_steps'] if saved else 0
+  num_steps = settings['num_steps'] if num_steps is None else num_steps
+  if num_steps <= done:
+    raise RunError(f'cannot resume: {directory} has trained {done:,} of --num_steps {num_steps:,};'
+                   ' give a larger --num_steps to train on')
   settings['num_steps'] = num_steps  # A resumed run may train longer.
   return Run(pathlib.Path(directory), settings, config, saved, lock=lock)
 
@@ -170,8 +180,9 @@ def train(run, builder, ray_address=None, checkpoint_every=20):
   if saved:
     progress = {k: saved[k] for k in progress}
   # The learner is built and compiled in a thread while Ray and the workers start.
+  pending = saved and saved.get('pending_variables')
   batches = builder.make_batches(lambda: learner, progress['iteration'],
-                                 saved and saved.get('pending_variables'))
+                                 pending and acting.as_variables(pending))
   building = concurrent.futures.ThreadPoolExecutor(1).submit(
       builder.make_learner, batches, saved and saved['learner'],
       run.source and run.source[2]['learner'])
