@@ -1,10 +1,15 @@
-"""Measures PPO throughput: 2 Ray workers against 1, and the learner's share of time.
+"""Measures PPO throughput: 2 Ray workers against 1, against the ceiling, and where time goes.
 
     python agents/benchmark_throughput.py --iterations 5 --rounds 3
 
 Each setting runs the real training loop (Ray workers, Acme loops, the learner)
 for a few iterations after one warm-up iteration (JIT compilation, grasp banks)
-and reports environment steps per second of wall time. The learner's share is
+and reports environment steps per second of wall time. The ceiling is the
+same workers, on their cores at once, stepping their environments under the
+policy's sampled actions with nothing else (`Worker.step_rate`); an
+iteration's time is split into stepping at that rate, what the Acme loop,
+the metrics and PPO's bookkeeping add, the learner, and the rest (Ray's
+transport, waiting for the slower worker). The learner's share is
 the time the loop spends outside waiting for the workers, the learner's update
 above all, over the whole iteration; with --policy_lag 1 the workers collect
 during the update, so that share overlaps their collecting. A shared
@@ -31,6 +36,7 @@ import ray
 
 from agents.ppo import builder as builder_module
 from agents.ppo import cluster
+from agents.ppo import collection
 from agents.ppo import config as config_module
 from agents.ppo import loading
 from dmgait import suite
@@ -62,11 +68,17 @@ def measure(num_workers, config, sizes):
       collect += batches.collect_s
       seconds += time.time() - start
       steps += num_workers * config.unroll_length
+  # The ceiling: each worker stepping its environment under the same policy, nothing else.
+  variables = collection.actor_variables(learner)
+  rates = ray.get([w.step_rate.remote(variables, _ITERATIONS.value * config.unroll_length)
+                   for w in batches.workers])
   for worker in batches.workers:
     ray.kill(worker)
   return dict(rate=steps / seconds, learner=learn / seconds,
               idle=max(0.0, 1.0 - collect / seconds), collecting=steps / collect,
-              update=learn / _ITERATIONS.value)
+              update=learn / _ITERATIONS.value, ceiling=sum(rate for rate, _ in rates),
+              env_step=statistics.mean(step for _, step in rates),
+              per_core=statistics.mean(rate for rate, _ in rates))
 
 
 def measure_update(config, sizes, num_workers):
@@ -147,6 +159,22 @@ def main(argv):
     ratios = [r[1][key] / r[0][key] for r in rounds]
     print(f'  {label}2 workers / 1 worker = {statistics.median(ratios):.2f} '
           f'(rounds: {", ".join(f"{x:.2f}" for x in ratios)})')
+  # Against the ceiling: the two workers' steps/s under the policy with nothing else.
+  ratios = [r[1]['rate'] / r[1]['ceiling'] for r in rounds]
+  step_s, core_s = two['env_step'], 1.0 / two['per_core']
+  print(f'  ceiling: {two["ceiling"]:7.0f} env steps/s, 2 workers stepping under the policy\'s '
+        f'sampled actions and nothing else (a step {core_s * 1e6:.0f} us: env.step '
+        f'{step_s * 1e6:.0f} us, inference {(core_s - step_s) * 1e6:.0f} us)')
+  print(f'  training / ceiling = {statistics.median(ratios):.2f} '
+        f'(rounds: {", ".join(f"{x:.2f}" for x in ratios)})')
+  stepping = two['rate'] / two['ceiling']  # Of an iteration's wall time, at the ceiling.
+  collecting = two['rate'] / two['collecting']
+  rest = (f'the learner {two["learner"]:.1%}, transport and waiting '
+          f'{1 - collecting - two["learner"]:.1%}' if not config.policy_lag else
+          f'transport and waiting {1 - collecting:.1%} (the learner runs during collecting, '
+          'on the same cores)')
+  print(f'  a 2-worker iteration: stepping at the ceiling {stepping:.1%}, the Acme loop, '
+        f'metrics and PPO bookkeeping {collecting - stepping:.1%}, {rest}')
   if _TWO_NODES.value:
     for label, key in (('', 'rate'), ('collecting: ', 'collecting')):
       ratios = [r[2][key] / r[1][key] for r in rounds]

@@ -163,3 +163,16 @@ def test_continued_episodes_start_once_their_steps_are_trained_and_keep_iteratio
   np.testing.assert_array_equal(segments[2], segments[0])
   with pytest.raises(ValueError, match='continued_seconds must be 0, or longer than'):
     config_module.PPOConfig(training_episode_seconds=5.0, continued_seconds=5.0)
+
+
+def test_the_benchmarks_ceiling_steps_the_workers_environment_and_leaves_its_batches_alone():
+  config = config_module.PPOConfig(unroll_length=64, hidden_sizes=(16, 16))
+  variables = test_faults._variables(config)
+  measured = collection.Worker(TASK, TASK_KWARGS, config, seed=0, index=0)
+  rate, step_seconds = measured.step_rate(variables, 100)
+  assert rate > 0 and 0 < step_seconds < 1 / rate  # env.step is part of each step's time.
+  assert all(not v for v in measured._actor.segment.values())  # It records nothing.
+  fresh = collection.Worker(TASK, TASK_KWARGS, config, seed=0, index=0)
+  ours, theirs = measured.collect(variables, 1), fresh.collect(variables, 1)
+  for key in theirs['segment']:
+    np.testing.assert_array_equal(ours['segment'][key], theirs['segment'][key])

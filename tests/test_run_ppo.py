@@ -242,6 +242,14 @@ def test_the_throughput_benchmark_reports_both_settings_and_their_ratio(policy_l
     assert ratio == pytest.approx(np.median(per_round), abs=0.01)
     if not label and rounds == 1:
       assert ratio == pytest.approx(rates[1] / rates[0], abs=0.01)
+  # The ceiling, the training rate against it, and an iteration's time in parts.
+  ceiling = float(re.search(r'ceiling: +(\d+) env steps/s', out).group(1))
+  match = re.search(r'training / ceiling = ([\d.]+) \(rounds: ([\d., ]+)\)', out)
+  assert ceiling > 0 and 0 < float(match.group(1)) and len(match.group(2).split(', ')) == rounds
+  parts = re.search(r'a 2-worker iteration: stepping at the ceiling ([\d.]+)%, the Acme loop, '
+                    r'metrics and PPO bookkeeping (-?[\d.]+)%, (.*)', out)
+  assert 0 < float(parts.group(1)) < 100
+  assert ('the learner runs during collecting' in parts.group(3)) == bool(policy_lag)
   # Two nodes of one CPU each against one of two: the cluster path's cost.
   nodes = re.findall(r'2 workers on two 1-CPU nodes / on one 2-CPU node = ([\d.]+)', out)
   assert len(nodes) == (2 if two_nodes else 0) and all(float(x) > 0 for x in nodes)

@@ -61,14 +61,21 @@ class PPOActor(core.Actor):
   def _normalized(self, observation):
     return self._normalize(self._flatten(observation))
 
+  def _noisy(self, mean):
+    return (mean + self._policy.std * self._rng.standard_normal(self._action_size)
+            ).astype(np.float32)
+
+  def sample(self, observation):
+    """An action from the policy, recording nothing."""
+    return self._noisy(self._policy.mean(self._normalized(observation)))
+
   def select_action(self, observation):
     flat = self._flatten(observation)
     normalized = self._normalize(flat)
     mean = self._policy.mean(normalized)
     if self._deterministic:
       return mean
-    action = (mean + self._policy.std * self._rng.standard_normal(self._action_size)
-              ).astype(np.float32)
+    action = self._noisy(mean)
     record = self.segment
     record['observation'].append(flat)
     record['action'].append(action)

@@ -138,6 +138,7 @@ class Worker:
       # The iterations before this one collected `continued_from_steps`.
       batch_size = num_workers * config.unroll_length
       self._continued_from = -(-config.continued_from_steps // batch_size)
+    self._bare = environment  # Without the metrics: for `step_rate`.
     self._env = metrics.PhysicalMetrics(environment)
     self._budget = StepBudget(self._env)
     keys = observation_keys(self._env) + privileged_keys(self._env, config)
@@ -172,6 +173,28 @@ class Worker:
     return dict(segment=segment, episodes=episodes, seconds=time.time() - start,
                 node=ray.get_runtime_context().get_node_id() if ray.is_initialized() else None,
                 resident_mb=run_logs.resident_mb())
+
+
+  def step_rate(self, variables, steps):
+    """Steps/s of this worker's environment under the policy's sampled actions, and nothing else.
+
+    No Acme loop, metrics or PPO bookkeeping (log-probabilities, values,
+    records): what collecting could reach on this worker's core, the
+    benchmark's ceiling. Returns (steps/s, mean seconds per env.step).
+    """
+    self._variables.values = variables
+    self._actor.update()
+    self._bare.random_state.seed(0)
+    timestep, stepping = self._bare.reset(), 0.0
+    start = time.perf_counter()
+    for _ in range(steps):
+      action = self._actor.sample(timestep.observation)
+      before = time.perf_counter()
+      timestep = self._bare.step(action)
+      stepping += time.perf_counter() - before
+      if timestep.last():
+        timestep = self._bare.reset()
+    return steps / (time.perf_counter() - start), stepping / steps
 
 
 RemoteWorker = ray.remote(num_cpus=1)(Worker)
