@@ -3,7 +3,7 @@ VENV := .venv
 PYTHON := $(VENV)/bin/python
 export MUJOCO_GL ?= osmesa
 
-.PHONY: train render test benchmark grasp-report scripted-gait fig6 fig7 fig8 fig9 reorientation
+.PHONY: train render test benchmark grasp-report scripted-gait fig6 fig7 fig8 fig9 reorientation seeds
 
 # OSMesa renders the videos.
 $(VENV)/.installed: setup.cfg pyproject.toml constraints.txt
@@ -38,5 +38,5 @@ scripted-gait: $(VENV)/.installed
 
 # The paper's Figs. 6-9 and the re-orientation table from the committed runs, into
 # runs/figures/ (fig7 and fig8 evaluate the z-axis policies; the others read files).
-fig6 fig7 fig8 fig9 reorientation: $(VENV)/.installed
+fig6 fig7 fig8 fig9 reorientation seeds: $(VENV)/.installed
 	$(PYTHON) agents/figures.py $@

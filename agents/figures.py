@@ -1,6 +1,6 @@
 """The paper's figures, regenerated from the committed runs.
 
-    python agents/figures.py fig6|fig7|fig8|fig9|reorientation
+    python agents/figures.py fig6|fig7|fig8|fig9|reorientation|seeds
 
 fig6: learning curves of the axis policies, as the paper's Fig. 6: episode
 return (top) and radians turned per episode (bottom) against environment
@@ -32,6 +32,11 @@ fig9: the observation ablations, as the paper's Fig. 9: the learning curves of
 `runs/ablations/<n>/` for the paper's twelve observation sets on the cube
 (`studies.ABLATIONS`), with the steps to the click and the final radians.
 
+seeds: each task's seeds (`runs/seeds/<task>/`, and `runs/<task>/` where it
+is one of them) with the interquartile means and stratified-bootstrap
+intervals of rliable (Agarwal et al. 2021), a performance profile, and Fig. 6
+as each task's band of seeds beside the paper's click (`seeds`).
+
 Each writes `runs/figures/figN.png` and `figN.json` and prints a table;
 reorientation prints the re-orientation table (`reorientation`).
 """
@@ -45,7 +50,9 @@ import pathlib
 from agents import cli  # First: importing agents sets the process's defaults.
 from absl import app  # pylint: disable=g-import-not-at-top
 from absl import flags
+import numpy as np
 
+from agents import seed_statistics
 from agents.ppo import config as config_module
 from agents.ppo import run_logs
 from agents.ppo import studies
@@ -203,6 +210,11 @@ def steps_before(settings, runs):
   return source['env_steps'] + steps_before(before, runs)
 
 
+def _recipe(settings):
+  """A run's settings but for its seed: what its seeds share."""
+  return json.dumps({k: v for k, v in settings.items() if k != 'seed'}, sort_keys=True)
+
+
 def seeds_of(runs, run, settings, axis):
   """The seeds trained with `run`'s `settings` but for the seed: its own, and `runs/seeds/`'s.
 
@@ -210,7 +222,7 @@ def seeds_of(runs, run, settings, axis):
   seeds, 'found': the seeds whose evaluation.json meets `FOUND_RAD` and
   `FOUND_DROPS`}.
   """
-  key = lambda s: json.dumps({k: v for k, v in s.items() if k != 'seed'}, sort_keys=True)
+  key = _recipe
   tried, found = set(), set()
   for path in [pathlib.Path(run) / 'config.json',
                *(pathlib.Path(runs) / 'seeds' / settings['task']).glob('*/config.json')]:
@@ -510,8 +522,135 @@ def reorientation(runs, out):
   return numbers
 
 
+def seed_runs(runs):
+  """{task: {seed: run directory}}: the seeds of `runs`/seeds/<task>/, and `runs`/<task>/
+  where it is a seed of their recipe."""
+  found = {}
+  for home in sorted((pathlib.Path(runs) / 'seeds').glob('*/')):
+    members = {}
+    for path in [pathlib.Path(runs) / home.name, *sorted(home.glob('seed_*'))]:
+      try:
+        members[path] = json.loads((path / 'config.json').read_text())
+      except (OSError, ValueError):
+        continue  # Not a run (runs/<task> may be none).
+    recipes = {_recipe(s) for p, s in members.items() if p.parent == home}
+    if len(recipes) > 1:
+      cli.fail(f'the seeds in {home} were trained with different settings: each task\'s seeds '
+               'share every setting but the seed')
+    found[home.name] = {s['seed']: p for p, s in members.items() if _recipe(s) in recipes}
+  return found
+
+
+def _seed_numbers(runs, run):
+  """A seed's training curve, steps to the click and evaluation (None before it is evaluated)."""
+  settings = json.loads((run / 'config.json').read_text())
+  rows = run_logs.read(run / 'metrics.csv')
+  offset = steps_before(settings, runs)
+  return (curve(rows, 'rotation_rad', offset),
+          summary(rows, episode_seconds(settings), offset), _evaluation(run))
+
+
+def seeds(runs, out):
+  """Each task's seeds with rliable's statistics, and Fig. 6 as bands of seeds; returns the numbers.
+
+  Per task: each seed's median radians per 30 s (evaluation.json) and steps to
+  the click (a seed that never clicked counts at the steps it trained: a lower
+  bound), their IQM with a stratified-bootstrap 95 % interval. Over tasks: the
+  IQM of the score (radians per 30 s over `FOUND_RAD`: 1 is a turn about z,
+  half a turn about x, per 30 s) and its performance profile.
+  """
+  pyplot = _pyplot()
+  figure, panels = pyplot.subplots(1, len(_AXES) + 1, figsize=(16, 4.5), squeeze=False)
+  colours = dict(zip(objects.SHAPES, pyplot.rcParams['axes.prop_cycle'].by_key()['color']))
+  numbers, scores = {}, {}
+  for task, members in seed_runs(runs).items():
+    shape, axis = task.split('_')[1], task.split('_')[2]
+    try:
+      seen = {seed: _seed_numbers(runs, run) for seed, run in sorted(members.items())}
+    except (OSError, KeyError, TypeError, ValueError) as e:
+      cli.fail(f'a seed of {task} is not a run of run_ppo.py ({e})')
+    evaluated = {seed: e for seed, (_, _, e) in seen.items() if e}
+    clicks = [(n['steps_to_click'] or n['env_steps']) / 1e6 for _, n, _ in seen.values()]
+    finals = [e['rotation_rad_median'] for e in evaluated.values()]
+    numbers[task] = dict(
+        seeds=sorted(seen), paper_click_steps_m=PAPER_CLICK_M[axis][shape],
+        steps_to_click_m={seed: n['steps_to_click'] and n['steps_to_click'] / 1e6
+                          for seed, (_, n, _) in seen.items()},
+        clicked=sum(n['steps_to_click'] is not None for _, n, _ in seen.values()),
+        click_iqm_m=[float(x) for x in seed_statistics.stratified_bootstrap(
+            {task: clicks}, seed_statistics.iqm)],
+        rotation_rad={seed: e['rotation_rad_median'] for seed, e in evaluated.items()},
+        drop_rate={seed: e['drop_rate'] for seed, e in evaluated.items()},
+        rotation_iqm_rad=[float(x) for x in seed_statistics.stratified_bootstrap(
+            {task: finals}, seed_statistics.iqm)] if finals else None)
+    if finals:
+      scores[task] = [f / FOUND_RAD[axis] for f in finals]
+    panel = panels[0][[a for a, _ in _AXES].index(axis)]
+    end = min(steps[-1] for (steps, _), _, _ in seen.values())
+    grid = [end * i / 200 for i in range(201)]
+    curves = np.array([np.interp(grid, steps, values) for (steps, values), _, _ in seen.values()])
+    colour = colours[shape]
+    panel.fill_between(grid, curves.min(axis=0), curves.max(axis=0), color=colour, alpha=0.2)
+    panel.plot(grid, np.median(curves, axis=0), color=colour,
+               label=f'{shape}: {len(seen)} seeds, median and range')
+    panel.axvspan(*numbers[task]['paper_click_steps_m'], color=colour, alpha=0.15, hatch='//')
+    panel.axhline(next(iter(seen.values()))[1]['click_rad'], color='grey', lw=0.8, ls=':')
+  if not numbers:
+    cli.fail(f'no seeds in {runs}/seeds: train them into runs/seeds/<task>/seed_<n> '
+             '(agents/run_ppo.py --seed n --run_dir ...)')
+  for panel, (axis, title) in zip(panels[0], _AXES):
+    panel.set_title(f'{title}: seeds (hatched: the paper\'s click)')
+    panel.set_xlabel('environment steps (millions)')
+    panel.set_ylabel('radians turned per training episode')
+    panel.grid(alpha=0.3)
+    if panel.lines:
+      panel.legend(fontsize=8, loc='upper left')
+    else:
+      panel.text(0.5, 0.5, 'no seeds yet', ha='center', transform=panel.transAxes)
+  top = math.ceil(max((max(v) for v in scores.values()), default=1.0))
+  thresholds = [top * i / 100 for i in range(101)]
+  aggregate = dict(tasks=sorted(scores))
+  if scores:
+    aggregate['score_iqm'] = [float(x) for x in seed_statistics.stratified_bootstrap(
+        scores, seed_statistics.iqm)]
+    profile = seed_statistics.performance_profile(scores, thresholds)
+    aggregate['profile'] = dict(thresholds=thresholds, **{
+        k: v.tolist() for k, v in zip(('share', 'low', 'high'), profile)})
+    panel = panels[0][-1]
+    panel.fill_between(thresholds, profile[1], profile[2], alpha=0.3)
+    panel.plot(thresholds, profile[0], label=f'{sum(map(len, scores.values()))} runs of '
+               f'{len(scores)} tasks')
+    panel.set_title('performance profile (95 % stratified bootstrap)')
+    panel.set_xlabel('score τ: radians per 30 s over a turn (z) or half a turn (x)')
+    panel.set_ylabel('share of runs scoring above τ')
+    panel.grid(alpha=0.3)
+    panel.legend(fontsize=8)
+  numbers = dict(tasks=numbers, over_tasks=aggregate)
+  _save(figure, numbers, out, 'seeds')
+  return numbers
+
+
+def seeds_table(numbers):
+  """seeds' numbers as a markdown table, a line a task."""
+  interval = lambda v, unit: '–' if v is None else f'{v[0]:.2f} {unit} [{v[1]:.2f}, {v[2]:.2f}]'
+  lines = ['| task | seeds | clicked | click IQM [95 %] (paper) | rad per 30 s IQM [95 %] | '
+           'drops (median) |', '|---|---|---|---|---|---|']
+  for task, n in numbers['tasks'].items():
+    low, high = n['paper_click_steps_m']
+    drops = sorted(n['drop_rate'].values())
+    lines.append(f'| `{task}` | {len(n["seeds"])} | {n["clicked"]} | '
+                 f'{interval(n["click_iqm_m"], "M")} ({low}–{high} M) | '
+                 f'{interval(n["rotation_iqm_rad"], "rad")} | '
+                 f'{"–" if not drops else format(drops[len(drops) // 2], ".0%")} |')
+  score = numbers['over_tasks'].get('score_iqm')
+  if score:
+    lines.append(f'\nOver {len(numbers["over_tasks"]["tasks"])} tasks: score IQM '
+                 f'{score[0]:.2f} [{score[1]:.2f}, {score[2]:.2f}]')
+  return '\n'.join(lines)
+
+
 def main(argv):
-  commands = ('fig6', 'fig7', 'fig8', 'fig9', 'reorientation')
+  commands = ('fig6', 'fig7', 'fig8', 'fig9', 'reorientation', 'seeds')
   if len(argv) != 2 or argv[1] not in commands:
     cli.fail(f'usage: python agents/figures.py {"|".join(commands)}')
   name = argv[1]
@@ -523,6 +662,8 @@ def main(argv):
     fig8(_RUNS.value, _OUT.value, _EPISODES.value, _SEED.value, _PROCESSES.value)
   elif name == 'fig9':
     fig9(_RUNS.value, _OUT.value)
+  elif name == 'seeds':
+    print(seeds_table(seeds(_RUNS.value, _OUT.value)))
   else:
     reorientation(_RUNS.value, _OUT.value)
     print(f'wrote {_OUT.value}/reorientation.json')
