@@ -33,3 +33,20 @@ def task_kwargs(text, flag='--task_kwargs'):
   if not isinstance(value, dict):
     fail(f'{flag} must be a JSON object of task options, got {text}')
   return value
+
+
+def hand_orientation(text, task_options):
+  """`task_options` with --hand_orientation's `text` over them, where it is given.
+
+  `text` is a name (up, sideways, down, random) or JSON: a rotation matrix or a
+  unit quaternion (w, x, y, z); a one-line error if it is neither.
+  """
+  if text is None:
+    return task_options
+  from dmgait import hand_orientation as orientations  # pylint: disable=g-import-not-at-top
+  try:
+    value = json.loads(text) if text.lstrip().startswith('[') else text
+    value = orientations.checked(value)
+  except ValueError as e:
+    fail(f'--hand_orientation: {e}')
+  return dict(task_options, hand_orientation=value)

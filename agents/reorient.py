@@ -39,6 +39,7 @@ _REGRASP_AXES = flags.DEFINE_list('regrasp_axes', None, 'With the object\'s pose
 _INIT = flags.DEFINE_enum('init', 'sgs', ['sgs', 'fixed'], 'Initial grasps: Stable Grasp Sampling or the fixed grasp.')
 _SEED = flags.DEFINE_integer('seed', 2000, 'Seed of the episodes (the same targets for every sensing).')
 _VIDEO = flags.DEFINE_string('video', None, 'Write the first episode of the first sensing as an mp4 here.')
+_HAND_ORIENTATION = flags.DEFINE_string('hand_orientation', None, 'How the hand is mounted, over the policies\': up, sideways (palm vertical), down, random (each episode), or its turn in the world as JSON, a rotation matrix or a unit quaternion (w, x, y, z).')
 _JSON = flags.DEFINE_bool('json', False, 'Print one JSON object instead of a table.')
 
 # The task options both policies must share: they act in one environment.
@@ -144,7 +145,8 @@ def measure(shape, runs, mirrored, lift, regrasp_axes):
 
   def make_env():
     return suite.load('hand', f'reorient_{shape}', task_kwargs=loading.task_kwargs(
-        settings, _INIT.value, targets=_TARGETS.value, random=_SEED.value))
+        settings, _INIT.value, targets=_TARGETS.value, random=_SEED.value,
+        **cli.hand_orientation(_HAND_ORIENTATION.value, {})))
 
   env = make_env()
   keys, action_size = collection.observation_keys(env), env.action_spec().shape[0]
@@ -193,6 +195,7 @@ def main(argv):
     cli.fail(f'--sensing takes {", ".join(sequencer_module.SENSING)}, got {_SENSING.value}')
   if not set(_REGRASP_AXES.value or ()) <= {'z', 'x'}:
     cli.fail(f'--regrasp_axes takes z and x, or nothing for no regrasps; got {_REGRASP_AXES.value}')
+  cli.hand_orientation(_HAND_ORIENTATION.value, {})  # Checked before any work.
   runs, options = chosen(shape)
   results, rates, video = measure(shape, runs, **options)
   if _VIDEO.value:
@@ -200,7 +203,9 @@ def main(argv):
     imageio.mimwrite(_VIDEO.value, video, fps=round(1 / task_module.CONTROL_TIMESTEP))
   result = dict(object=shape, targets=_TARGETS.value, runs=runs, rates_rad_per_s=rates,
                 mirrored=options['mirrored'], lift=options['lift'],
-                regrasp_axes=list(options['regrasp_axes']), seed=_SEED.value, sensing=results)
+                regrasp_axes=list(options['regrasp_axes']), seed=_SEED.value,
+                hand_orientation=cli.hand_orientation(_HAND_ORIENTATION.value, {}).get(
+                    'hand_orientation', 'up'), sensing=results)
   if _JSON.value:
     print(json.dumps(result))
   else:

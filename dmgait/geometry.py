@@ -30,6 +30,24 @@ def mul_quat(a, b):
   return out
 
 
+def random_rotation(random_state):
+  """A rotation matrix drawn uniformly over rotations (a normalised Gaussian quaternion)."""
+  w, x, y, z = random_state.normal(size=4).tolist()
+  norm = math.sqrt(w * w + x * x + y * y + z * z)
+  w, x, y, z = w / norm, x / norm, y / norm, z / norm
+  return np.array([
+      [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+      [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+      [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
+
+
+def quat_matrix(quat):
+  """The rotation matrix of a unit quaternion (w, x, y, z)."""
+  matrix = np.zeros(9)
+  mujoco.mju_quat2Mat(matrix, np.asarray(quat, float))
+  return matrix.reshape(3, 3)
+
+
 def _floats(vector):
   return vector.tolist() if isinstance(vector, np.ndarray) else vector
 

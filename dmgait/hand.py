@@ -164,6 +164,15 @@ class HandObservables(composer.Observables):
     return observable.Generic(lambda _: self._entity.touch.forces)
 
   @composer.observable
+  def gravity(self):
+    """g: the direction of gravity in the hand frame (a unit 3-vector), as a wrist IMU's."""
+    def direction(physics):
+      palm = physics.bind(self._entity.palm_frame).xmat.reshape(3, 3)
+      gravity = palm.T @ physics.model.opt.gravity
+      return gravity / np.linalg.norm(gravity)
+    return observable.Generic(direction)
+
+  @composer.observable
   def fingertip_contact_normals(self):
     """n_hat: per fingertip, the unit contact normal pointing out of it (5x3)."""
     return observable.Generic(lambda _: self._entity.touch.normals)

@@ -19,6 +19,7 @@ import math
 from dm_control.composer.observation import observable
 import numpy as np
 
+from dmgait import geometry
 from dmgait import task as task_module
 
 # MuJoCo Playground's LeapCubeReorient counts a target reached within 0.4 rad.
@@ -35,17 +36,6 @@ FAR_ANGLE = math.pi / 2
 # camera would give it.
 GOAL_OBSERVABLES = ('target_orientation', 'orientation_error', 'object_orientation',
                     'object_position')
-
-
-def random_rotation(random_state):
-  """A rotation matrix drawn uniformly over rotations (a normalised Gaussian quaternion)."""
-  w, x, y, z = random_state.normal(size=4).tolist()
-  norm = math.sqrt(w * w + x * x + y * y + z * z)
-  w, x, y, z = w / norm, x / norm, y / norm, z / norm
-  return np.array([
-      [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-      [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-      [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
 
 
 def rotation_vector(rotation):
@@ -130,7 +120,7 @@ class Reorient(task_module.Gait):
       self._target = turn_matrix('z', random_state.uniform(-math.pi, math.pi)) @ start
     else:
       while True:  # Rejection: a far target is found in about 1.5 draws.
-        self._target = random_rotation(random_state)
+        self._target = geometry.random_rotation(random_state)
         if (self._targets == 'uniform'
             or rotation_angle(self._target @ start.T) >= FAR_ANGLE):
           break

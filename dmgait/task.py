@@ -23,6 +23,7 @@ import numpy as np
 
 from dmgait import arena as arena_module
 from dmgait import grasp
+from dmgait import hand_orientation as hand_orientation_module
 
 R_MAX = 0.5
 PHI_MAX = 0.5
@@ -36,14 +37,18 @@ TIME_LIMIT = 30.0
 # Largest set-point change per control step (rad): 1 rad/s at 20 Hz.
 ACTION_SCALE = 0.05
 
-# Names of the policy's observation components (the paper's eq. 1).
+# Names of the policy's observation components: the paper's eq. 1, and the
+# direction of gravity in the hand frame (as a wrist IMU gives it).
 OBSERVATION_COMPONENTS = {
     'q': 'joint_positions',
     'q_d': 'joint_setpoints',
     'c': 'fingertip_contact_positions',
     't_n': 'fingertip_contact_forces',
     'n_hat': 'fingertip_contact_normals',
+    'g': 'gravity',
 }
+# The paper's: what a policy observes unless told otherwise.
+DEFAULT_OBSERVATIONS = ('q', 'q_d', 'c', 't_n', 'n_hat')
 
 
 @dataclasses.dataclass(frozen=True)
@@ -132,10 +137,10 @@ class Gait(composer.Task):
   """Turn an object about a fixed unit axis of the hand, fingertips only."""
 
   def __init__(self, hand, obj, axis, initializer,
-               observations=tuple(OBSERVATION_COMPONENTS),
+               observations=DEFAULT_OBSERVATIONS,
                action_scale=ACTION_SCALE, perturbation_force=0.0,
                perturbation_rate=10.0, drop_penalty=0.0, sink_cost=0.0, log_observables=False,
-               physics=None):
+               physics=None, hand_orientation='up'):
     """Builds the task; `dmgait.suite.hand.TaskOptions` checks the options.
 
     Args:
@@ -143,7 +148,7 @@ class Gait(composer.Task):
       obj: a `dmgait.objects.Object`.
       axis: the desired rotation axis k in the hand frame; normalised here.
       initializer: a `composer.Initializer` that places hand and object.
-      observations: which of q, q_d, c, t_n, n_hat the policy observes.
+      observations: which of q, q_d, c, t_n, n_hat and g the policy observes.
       action_scale: set-point change (rad) per control step at action 1.
       perturbation_force: magnitude (N) of a random force on the object's
         centre, redrawn `perturbation_rate` times a second; 0 for none.
@@ -156,6 +161,9 @@ class Gait(composer.Task):
         every observation, for logging (the policy must not read them).
       physics: `PhysicsOptions`, or a dict of some of their fields; None for
         `PHYSICS`.
+      hand_orientation: how the hand is mounted (`dmgait.hand_orientation`):
+        'up', 'sideways', 'down', 'random' (drawn each episode) or a rotation
+        matrix. Turned, the hand holds the object over no table.
     """
     self._axis = unit_axis(axis)
     self._axis_components = tuple(self._axis.tolist())
@@ -168,7 +176,10 @@ class Gait(composer.Task):
     self._perturbation_force = float(perturbation_force)
     self._perturbation_period = 1.0 / float(perturbation_rate)
 
+    self._hand_orientation = hand_orientation_module.checked(hand_orientation)
     self._arena = arena_module.Arena()
+    if self._hand_orientation != 'up':
+      self._arena.table.remove()  # Only the fingers may hold what they let go of.
     self._arena.attach(hand)
     self._arena.add_free_entity(obj)
     self._monitor = grasp.GraspMonitor(self._arena, hand, obj)
@@ -251,7 +262,15 @@ class Gait(composer.Task):
     self._ctrl_low, self._ctrl_high = ctrlrange[:, 0].tolist(), ctrlrange[:, 1].tolist()
     self._initializer.after_compile(physics, self._monitor)
 
+  @property
+  def hand_orientation(self):
+    """The hand's mounting, as given: a name, 'random', or a rotation matrix (lists)."""
+    return self._hand_orientation
+
   def initialize_episode(self, physics, random_state):
+    if self._hand_orientation != 'up':  # Before the grasp, which then holds under it.
+      physics.model.opt.gravity[:] = hand_orientation_module.gravity(
+          hand_orientation_module.rotation(self._hand_orientation, random_state))
     self._initializer(physics, random_state)
     self._next_perturbation = 0.0
     self._update_state(physics)

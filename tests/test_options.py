@@ -42,6 +42,12 @@ from dmgait import task as task_module
      r'sector must be > 0 \(rad\), got -1.0'),
     (lambda: suite.load('hand', 'gait_sphere_z', task_kwargs={'physics': {'timestep': 0.003}}),
      'physics timestep must divide the control step'),
+    (lambda: suite.load('hand', 'gait_sphere_z', task_kwargs={'hand_orientation': 'left'}),
+     "Unknown hand_orientation 'left'; allowed: up, sideways, down, random, a rotation matrix"),
+    (lambda: suite.load('hand', 'gait_sphere_z', task_kwargs={'hand_orientation': np.eye(3) * 2}),
+     'hand_orientation must be one of up, sideways, down, random'),
+    (lambda: suite.load('hand', 'gait_sphere_z', task_kwargs={'hand_orientation': -np.eye(3)}),
+     'a rotation matrix or a unit quaternion'),
 ])
 def test_bad_options_say_what_is_allowed(call, message):
   with pytest.raises(ValueError, match=message):

@@ -5,6 +5,7 @@ import math
 import numpy as np
 import pytest
 
+from dmgait import geometry
 from dmgait import grasp
 from dmgait import reorientation
 from dmgait import suite
@@ -12,7 +13,7 @@ from dmgait import suite
 
 def test_uniform_rotations_have_the_angles_of_uniform_rotations():
   random_state = np.random.RandomState(0)
-  angles = [reorientation.rotation_angle(reorientation.random_rotation(random_state))
+  angles = [reorientation.rotation_angle(geometry.random_rotation(random_state))
             for _ in range(4000)]
   # Uniform over rotations, the angle has density (1 - cos t) / pi on [0, pi]:
   # its mean is pi/2 + 2/pi, and P(t < a) = (a - sin a) / pi.

@@ -171,6 +171,13 @@ def test_bad_input_gives_one_line_errors(tmp_path, trained_run):
                  '--num_workers must be at least 1, got -1')
   one_line_error(run('run_ppo.py', '--num_steps', '0', '--run_dir', str(tmp_path / 'n')),
                  '--num_steps must be at least 1, got 0')
+  one_line_error(run('run_ppo.py', '--hand_orientation', 'left', '--run_dir', str(tmp_path / 'n')),
+                 "--hand_orientation: Unknown hand_orientation 'left'; allowed: up, sideways")
+  one_line_error(run('evaluate.py', '--run', str(trained_run), '--hand_orientation', '[1, 2]'),
+                 '--hand_orientation: hand_orientation must be one of up')
+  one_line_error(run('reorient.py', '--hand_orientation', '[[1, 2'), '--hand_orientation')
+  one_line_error(run('run_ppo.py', '--resume', '--run_dir', str(trained_run),
+                     '--hand_orientation', 'down'), 'is the run\'s own on --resume')
   assert not (tmp_path / 'l').exists() and not (tmp_path / 'n').exists()  # Before any work.
   # A resumed run keeps the budget it recorded (512 steps, all trained) unless given another.
   done = shutil.copytree(trained_run, tmp_path / 'done')
@@ -280,11 +287,12 @@ def test_a_run_started_from_another_takes_its_learner_and_records_it(tmp_path, t
   # One iteration that learns nothing (a step size of 0): what it started from shows.
   result = run('run_ppo.py', '--task', 'gait_cube_z', '--num_steps', '1', '--num_workers', '1',
                '--run_dir', str(started), '--init_from', str(source), '--learning_rate', '0',
-               *TINY)
+               '--hand_orientation', 'sideways', *TINY)
   assert result.returncode == 0, result.stderr[-2000:]
   _, _, theirs = loading.load_run(source)
   settings, _, ours = loading.load_run(started)
   assert settings['init_from'] == dict(run=str(source), task='gait_sphere_z', env_steps=512)
+  assert settings['task_kwargs']['hand_orientation'] == 'sideways'  # Trained turned, recorded.
   assert ours['env_steps'] == 256  # Its own steps count from the start.
   mine, its = ours['learner']['state'][0], theirs['learner']['state'][0]
   for module in its:  # Its networks ...

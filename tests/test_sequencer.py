@@ -36,7 +36,7 @@ def _product(turns):
 def test_a_plan_makes_the_rotation_with_positive_turns(rates):
   random_state = np.random.RandomState(0)
   for _ in range(300):
-    rotation = reorientation.random_rotation(random_state)
+    rotation = geometry.random_rotation(random_state)
     turns = reorientation.plan(rotation, rates)
     assert 1 <= len(turns) <= 3
     assert all(0 < angle < 2 * math.pi for _, angle in turns)
@@ -67,7 +67,7 @@ def test_with_mirrored_policies_a_plan_goes_the_shorter_way_round():
   seconds = lambda turns, r: sum(angle / r[axis] for axis, angle in turns)
   random_state = np.random.RandomState(2)
   for _ in range(300):
-    rotation = reorientation.random_rotation(random_state)
+    rotation = geometry.random_rotation(random_state)
     turns = reorientation.plan(rotation, rates)
     np.testing.assert_allclose(_product(turns), rotation, atol=3e-3)
     assert all(0 < angle <= math.pi + 1e-9 for _, angle in turns)
@@ -78,7 +78,7 @@ def test_a_plan_may_stop_short_of_the_target_within_its_tolerance():
   rates = dict(z=1.0, x=1.5)
   random_state = np.random.RandomState(1)
   for _ in range(300):
-    rotation = reorientation.random_rotation(random_state)
+    rotation = geometry.random_rotation(random_state)
     exact = reorientation.plan(rotation, rates)
     near = reorientation.plan(rotation, rates, tolerance=0.2)
     assert reorientation.rotation_angle(rotation @ _product(near).T) <= 0.2 + 1e-9
@@ -97,7 +97,7 @@ def test_a_plan_starting_off_the_grasps_axis_is_charged_its_extra_seconds():
   random_state = np.random.RandomState(3)
   off_z = 0
   for _ in range(300):
-    rotation = reorientation.random_rotation(random_state)
+    rotation = geometry.random_rotation(random_state)
     quickest = reorientation.plan(rotation, rates, 0.2)
     about_z = reorientation.plan(rotation, rates, 0.2, 'z', 100.0)
     charged = reorientation.plan(rotation, rates, 0.2, 'z', 3.0)
@@ -282,10 +282,10 @@ def test_only_the_first_plan_is_charged_for_starting_off_the_grasps_axis():
   env, _, sequencer, timestep = _both_sphere_policies(5, 'object')
   rates, tolerance = dict(z=1.0, x=1.5), reorientation.TOLERANCE / 2
   random_state = np.random.RandomState(0)
-  rotation = reorientation.random_rotation(random_state)
+  rotation = geometry.random_rotation(random_state)
   while reorientation.plan(rotation, rates, tolerance)[0][0] != 'x' or reorientation.plan(
       rotation, rates, tolerance, 'z', sequencer_module.FIRST_CHARGE)[0][0] != 'z':
-    rotation = reorientation.random_rotation(random_state)
+    rotation = geometry.random_rotation(random_state)
   start = env.task.object_orientation(env.physics)
   env.task.set_target(env.physics, rotation @ start)
   sequencer.observe_first(timestep._replace(observation=dict(

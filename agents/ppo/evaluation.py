@@ -91,5 +91,6 @@ def evaluate_run(run_dir, episodes, seed, task=None, checkpoint=None, init=None,
   result = dict(task=task, run=str(run_dir), checkpoint_iteration=int(saved['iteration']),
                 env_steps_trained=int(saved['env_steps']), **report(summaries),
                 noise=task_kwargs.get('noise', {}),
+                hand_orientation=task_kwargs.get('hand_orientation', 'up'),
                 perturbation_force=task_kwargs.get('perturbation_force', 0.0))
   return result, frames

@@ -16,7 +16,10 @@ from dmgait import hand
 
 NUM_FINGERS = hand.NUM_FINGERS
 # Observations that are vectors in the hand frame: turned into each finger's frame.
-VECTOR_KEYS = ('hand/fingertip_contact_normals', 'hand/fingertip_contact_positions')
+VECTOR_KEYS = ('hand/fingertip_contact_normals', 'hand/fingertip_contact_positions',
+               'hand/gravity')
+# Observations of the whole hand, not one per finger: every finger's row holds them.
+HAND_KEYS = ('hand/gravity',)
 # The fingers' directions about the hand's z, as `xml/hand.xml` places them.
 AZIMUTHS = 2 * np.pi * np.arange(NUM_FINGERS) / NUM_FINGERS
 
@@ -53,7 +56,9 @@ def finger_rows(observation, keys):
   """(fingers, features): each finger's observations, its vectors in its own frame."""
   rows = []
   for key in keys:
-    block = np.asarray(observation[key], np.float64).reshape(NUM_FINGERS, -1)
+    block = np.asarray(observation[key], np.float64)
+    block = (np.broadcast_to(block, (NUM_FINGERS,) + block.shape) if key in HAND_KEYS
+             else block.reshape(NUM_FINGERS, -1))
     if key in VECTOR_KEYS:
       block = np.einsum('fij,fj->fi', _TO_FINGER, block)
     rows.append(block)

@@ -8,6 +8,7 @@ import numpy as np
 
 from dmgait import environment
 from dmgait import hand as hand_module
+from dmgait import hand_orientation as hand_orientation_module
 from dmgait import initializers
 from dmgait import objects
 from dmgait import reorientation
@@ -28,7 +29,8 @@ class TaskOptions:
 
   Attributes:
     init: 'sgs' (Stable Grasp Sampling, the default) or 'fixed' (all five fingertips).
-    observations: the components of eq. 1 the policy sees; default all of q, q_d, c, t_n, n_hat.
+    observations: the components the policy sees, of q, q_d, c, t_n, n_hat (eq. 1) and g
+      (gravity's direction in the hand frame); default those of eq. 1.
     noise: Gaussian observation noise, {q (rad), q_d (rad), c (m), t_n (relative): std}; none.
     perturbation_force: a random force on the object (N); default 0, none.
     perturbation_rate: how often the force is redrawn (Hz); default 10.
@@ -43,9 +45,11 @@ class TaskOptions:
     cache_dir: with sgs, where banks are kept; default grasps/ in $DMGAIT_CACHE or ~/.cache/dmgait.
     sector: with sgs, each finger's sector of the annulus (rad); default 40 degrees.
     targets: the reorient tasks' target orientations, one of `reorientation.TARGETS`; 'uniform'.
+    hand_orientation: 'up' (the default), 'sideways', 'down', 'random' (each episode), or the
+      hand's turn in the world as a rotation matrix or quaternion (`dmgait.hand_orientation`).
   """
   init: str = 'sgs'
-  observations: tuple = tuple(task_module.OBSERVATION_COMPONENTS)
+  observations: tuple = task_module.DEFAULT_OBSERVATIONS
   noise: dict = dataclasses.field(default_factory=dict)
   perturbation_force: float = 0.0
   perturbation_rate: float = 10.0
@@ -60,6 +64,7 @@ class TaskOptions:
   cache_dir: str = None
   sector: float = None
   targets: str = None
+  hand_orientation: object = 'up'
 
   @classmethod
   def of(cls, task_kwargs):
@@ -112,6 +117,8 @@ class TaskOptions:
       raise ValueError(f'Unknown targets {self.targets!r}; allowed: '
                        f'{", ".join(reorientation.TARGETS)}.')
     object.__setattr__(self, 'physics', task_module.PhysicsOptions.of(self.physics))
+    object.__setattr__(self, 'hand_orientation',
+                       hand_orientation_module.checked(self.hand_orientation))
 
 
 TASK_OPTIONS = tuple(field.name for field in dataclasses.fields(TaskOptions))
@@ -150,7 +157,8 @@ def _task_arguments(options):
               perturbation_force=options.perturbation_force,
               perturbation_rate=options.perturbation_rate, drop_penalty=options.drop_penalty,
               sink_cost=options.sink_cost,
-              log_observables=options.log_observables, physics=options.physics)
+              log_observables=options.log_observables, physics=options.physics,
+              hand_orientation=options.hand_orientation)
 
 
 def _environment(task, options, time_limit, environment_kwargs):
