@@ -268,10 +268,18 @@ class Gait(composer.Task):
     return self._hand_orientation
 
   def initialize_episode(self, physics, random_state):
-    if self._hand_orientation != 'up':  # Before the grasp, which then holds under it.
+    if self._hand_orientation == hand_orientation_module.RANDOM:
+      # Grasps banked palm up, each settled again under the episode's gravity.
+      physics.model.opt.gravity[:] = hand_orientation_module.GRAVITY
+      self._initializer.ensure_bank(physics)
       physics.model.opt.gravity[:] = hand_orientation_module.gravity(
           hand_orientation_module.rotation(self._hand_orientation, random_state))
-    self._initializer(physics, random_state)
+      self._initializer.resettle(physics, random_state)
+    else:
+      if self._hand_orientation != 'up':  # A bank of grasps settled under this gravity.
+        physics.model.opt.gravity[:] = hand_orientation_module.gravity(
+            hand_orientation_module.rotation(self._hand_orientation, random_state))
+      self._initializer(physics, random_state)
     self._next_perturbation = 0.0
     self._update_state(physics)
 

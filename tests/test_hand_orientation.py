@@ -90,3 +90,33 @@ def test_gravity_is_an_input_of_every_finger(finger_shared):
       np.testing.assert_allclose(rows[finger, column:column + 3],
                                  np.array([[c, s, 0], [-s, c, 0], [0, 0, 1]])
                                  @ DIRECTIONS['sideways'], atol=1e-9)
+
+
+def test_a_random_turn_starts_from_a_grasp_settled_under_its_gravity():
+  env = suite.load('hand', 'gait_cube_z', task_kwargs=dict(
+      hand_orientation='random', observations=WITH_GRAVITY, random=5, bank_size=20))
+  starts, held = [], 0
+  for _ in range(10):
+    timestep = env.reset()
+    assert env.physics.time() == 0.0  # The settle is not the episode's.
+    state = env.task.grasp_state
+    held += state.num_contacts >= env.task.initializer.min_contacts and not state.dropped
+    starts.append(timestep.observation['hand/joint_positions'].copy())
+  assert held >= 8  # Grasps the drawn gravity pulls out are drawn again.
+  bank = env.task.initializer.bank
+  # Settled again: no start is a banked grasp as it was banked (palm up).
+  joints = env.physics.bind(env.task.hand.joints).qposadr
+  assert not any(np.allclose(start, row[joints]) for start in starts for row in bank['qpos'])
+  again = suite.load('hand', 'gait_cube_z', task_kwargs=dict(
+      hand_orientation='random', observations=WITH_GRAVITY, random=5, bank_size=20))
+  np.testing.assert_array_equal(again.reset().observation['hand/joint_positions'], starts[0])
+
+
+def test_a_fixed_turn_has_its_own_bank_settled_under_its_gravity():
+  banks = {}
+  for name in ('up', 'down'):
+    env = suite.load('hand', 'gait_cube_z', task_kwargs=dict(hand_orientation=name,
+                                                              bank_size=20, random=0))
+    env.reset()
+    banks[name] = env.task.initializer.bank
+  assert not np.array_equal(banks['up']['qpos'], banks['down']['qpos'])

@@ -157,6 +157,28 @@ class SettledGrasps(composer.Initializer):
     self.ensure_bank(physics)
     self.restore(physics, random_state.randint(len(self._bank['qpos'])))
 
+  def resettle(self, physics, random_state, tries=10):
+    """Restores a banked grasp and settles it again, under the model's gravity now.
+
+    For an episode whose gravity is not its bank's (a hand turned at random):
+    a grasp that this gravity pulls out of the fingers within `settle_time` is
+    drawn again, up to `tries` times. Returns the settled `grasp.GraspState`.
+    """
+    for _ in range(tries):
+      self(physics, random_state)
+      physics.step(round(self._settle_time / physics.timestep()))
+      physics.forward()
+      state = self._monitor.read(physics)
+      if state.num_contacts >= self.min_contacts and not state.dropped:
+        break
+    physics.data.time = 0.0  # The episode starts once the grasp has settled.
+    return state
+
+  @property
+  def min_contacts(self):
+    """The fewest fingertips on the object of a grasp that holds."""
+    return 2
+
   def restore(self, physics, index):
     """Puts the simulation in banked grasp `index`."""
     place(physics, {name: self._bank[name][index] for name in ('qpos', 'qvel', 'ctrl')})

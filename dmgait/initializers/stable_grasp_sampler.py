@@ -55,6 +55,10 @@ class StableGraspSampler(settled_grasps.SettledGrasps):
   def _params(self):
     return dict(super()._params(), **self._sampler)
 
+  @property
+  def min_contacts(self):
+    return self._sampler['min_contacts']
+
   def _make_bank(self, physics, key):
     return grasp_bank.load_or_build(
         self.bank_path(key), key, lambda: self._sample_bank(physics))
@@ -77,7 +81,7 @@ class StableGraspSampler(settled_grasps.SettledGrasps):
       while len(rows) < self._sampler['bank_size']:
         attempts += 1
         state = self.settle(physics, *self.sample_pose(physics, rng))
-        if state.num_contacts >= self._sampler['min_contacts'] and not state.dropped:
+        if state.num_contacts >= self.min_contacts and not state.dropped:
           rows.append(settled_grasps.snapshot(physics, state))
           bar.update()
         if attempts > 100 * self._sampler['bank_size']:
