@@ -6,7 +6,9 @@ Runs `agents/sequencer.py` on `reorient_<object>` with the pair of axis
 policies and the options of `runs/reorient/<object>/pair.json`, each flag
 below overriding its entry, at the rates measured in each run's
 `evaluation.json` (median radians per 30 s). For each sensing (the object's
-pose, or the hand's own) it prints the success rate within the task's 60 s,
+pose, or the hand's own) it prints the success rate within the task's 60 s
+(within --tolerance, and settled under --settled_speed where given; with
+--consecutive, the goals reached in a row),
 the time to success against the plan's time at those rates, the drops (and
 which policy was acting), and the final orientation error.
 """
@@ -39,6 +41,9 @@ _REGRASP_AXES = flags.DEFINE_list('regrasp_axes', None, 'With the object\'s pose
 _INIT = flags.DEFINE_enum('init', 'sgs', ['sgs', 'fixed'], 'Initial grasps: Stable Grasp Sampling or the fixed grasp.')
 _SEED = flags.DEFINE_integer('seed', 2000, 'Seed of the episodes (the same targets for every sensing).')
 _VIDEO = flags.DEFINE_string('video', None, 'Write the first episode of the first sensing as an mp4 here.')
+_TOLERANCE = flags.DEFINE_float('tolerance', reorientation.TOLERANCE, 'A target is reached within this angle (rad): 0.4 as Dactyl and Visual Dexterity, 0.1 as DeXtreme and MuJoCo Playground.')
+_SETTLED_SPEED = flags.DEFINE_float('settled_speed', None, 'A target is reached only with the object turning slower than this (rad/s; Visual Dexterity: 0.5); default any speed.')
+_CONSECUTIVE = flags.DEFINE_bool('consecutive', False, f'Consecutive goals, as Dactyl counts them: a new uniform target after each success, until a drop, a goal not reached in {reorientation.GOAL_TIME_LIMIT:g} s, or {reorientation.MAX_SUCCESSES} successes.')
 _HAND_ORIENTATION = flags.DEFINE_string('hand_orientation', None, 'How the hand is mounted, over the policies\': up, sideways (palm vertical), down, random (each episode), or its turn in the world as JSON, a rotation matrix or a unit quaternion (w, x, y, z).')
 _JSON = flags.DEFINE_bool('json', False, 'Print one JSON object instead of a table.')
 
@@ -88,7 +93,8 @@ def episode(env, sequencer, video=None):
       caption = (f'{env.physics.time():4.1f} s, error '
                  f'{float(timestep.observation["orientation_error"]):.2f} rad')
       video.append(frames.render(env.physics, env.task, 'close', caption, axis=axis))
-  return dict(success=bool(env.task.succeeded), seconds=float(env.physics.time()),
+  return dict(success=bool(env.task.successes), seconds=float(env.physics.time()),
+              successes=env.task.successes, goal_seconds=list(env.task.goal_seconds),
               dropped=bool(env.task.grasp_state.dropped),
               final_error_rad=float(timestep.observation['orientation_error']),
               predicted_seconds=sequencer.predicted_seconds,
@@ -118,7 +124,12 @@ def report(episodes, axes):
                      for axis in axes},
       seconds_since_take_over_at_drop_median=(float(np.median(
           [e['seconds_since_take_over'] for e in drops])) if drops else None),
-      final_error_rad_median=float(np.median([e['final_error_rad'] for e in episodes])))
+      final_error_rad_median=float(np.median([e['final_error_rad'] for e in episodes])),
+      # Goals reached per episode (one at most but with --consecutive), and each one's time.
+      consecutive_successes_median=float(np.median([e['successes'] for e in episodes])),
+      consecutive_successes_mean=float(np.mean([e['successes'] for e in episodes])),
+      seconds_to_goal_median=(float(np.median([s for e in episodes for s in e['goal_seconds']]))
+                              if successes else None))
 
 
 def chosen(shape):
@@ -143,10 +154,15 @@ def measure(shape, runs, mirrored, lift, regrasp_axes):
   except checkpoints.CheckpointError as e:
     cli.fail(f'{e}; train the axis policies first (agents/run_ppo.py)')
 
+  goals = dict(tolerance=_TOLERANCE.value, **cli.hand_orientation(_HAND_ORIENTATION.value, {}))
+  if _SETTLED_SPEED.value is not None:
+    goals['settled_speed'] = _SETTLED_SPEED.value
+  if _CONSECUTIVE.value:
+    goals['consecutive'] = True
+
   def make_env():
     return suite.load('hand', f'reorient_{shape}', task_kwargs=loading.task_kwargs(
-        settings, _INIT.value, targets=_TARGETS.value, random=_SEED.value,
-        **cli.hand_orientation(_HAND_ORIENTATION.value, {})))
+        settings, _INIT.value, targets=_TARGETS.value, random=_SEED.value, **goals))
 
   env = make_env()
   keys, action_size = collection.observation_keys(env), env.action_spec().shape[0]
@@ -160,7 +176,8 @@ def measure(shape, runs, mirrored, lift, regrasp_axes):
     env = make_env()  # The same seed: the same targets for each sensing.
     lifter = (sequencer_module.Lift(env.physics, env.task.hand, env.task.action_scale)
               if lift and sensing == 'object' else None)
-    sequencer = sequencer_module.Sequencer(actors, rates, sensing, lifter, regrasp_axes)
+    sequencer = sequencer_module.Sequencer(actors, rates, sensing, lifter, regrasp_axes,
+                                           _TOLERANCE.value)
     episodes = [episode(env, sequencer, video if _VIDEO.value and i == 0 and not results
                         else None) for i in range(_EPISODES.value)]
     env.close()
@@ -169,8 +186,13 @@ def measure(shape, runs, mirrored, lift, regrasp_axes):
 
 
 def print_table(result):
-  print(f'reorient_{result["object"]}, {result["targets"]} targets, {_EPISODES.value} episodes '
-        f'of up to {reorientation.TIME_LIMIT:.0f} s{", mirrored" if result["mirrored"] else ""}'
+  goals = (f'consecutive goals of up to {reorientation.GOAL_TIME_LIMIT:.0f} s each'
+           if result['consecutive'] else f'up to {reorientation.TIME_LIMIT:.0f} s')
+  settled = (f' at under {result["settled_speed"]:g} rad/s' if result['settled_speed']
+             else '')
+  print(f'reorient_{result["object"]}, {result["targets"]} targets within '
+        f'{result["tolerance"]:g} rad{settled}, {_EPISODES.value} episodes of {goals}'
+        f'{", mirrored" if result["mirrored"] else ""}'
         f'{", lifts (object sensing)" if result["lift"] else ""}, regrasps of stalled turns '
         f'about {", ".join(result["regrasp_axes"]) or "no axis"}; rates ' +
         ', '.join(f'{axis} {rate:.2f} rad/s' for axis, rate in result['rates_rad_per_s'].items()))
@@ -182,7 +204,9 @@ def print_table(result):
           f'time to success {"-" if seconds is None else format(seconds, ".1f") + " s"} '
           f'(median; planned {r["predicted_seconds_median"]:.1f} s, ratio '
           f'{"-" if ratio is None else format(ratio, ".2f")}), '
-          f'final error {r["final_error_rad_median"]:.2f} rad')
+          f'final error {r["final_error_rad_median"]:.2f} rad' + (
+              f', consecutive successes {r["consecutive_successes_median"]:g} (median; mean '
+              f'{r["consecutive_successes_mean"]:.1f})' if result['consecutive'] else ''))
 
 
 def main(argv):
@@ -196,6 +220,10 @@ def main(argv):
   if not set(_REGRASP_AXES.value or ()) <= {'z', 'x'}:
     cli.fail(f'--regrasp_axes takes z and x, or nothing for no regrasps; got {_REGRASP_AXES.value}')
   cli.hand_orientation(_HAND_ORIENTATION.value, {})  # Checked before any work.
+  if not 0 < _TOLERANCE.value < np.pi:
+    cli.fail(f'--tolerance must be an angle in (0, pi) rad, got {_TOLERANCE.value}')
+  if _SETTLED_SPEED.value is not None and not _SETTLED_SPEED.value > 0:
+    cli.fail(f'--settled_speed must be > 0 (rad/s), got {_SETTLED_SPEED.value}')
   runs, options = chosen(shape)
   results, rates, video = measure(shape, runs, **options)
   if _VIDEO.value:
@@ -205,7 +233,9 @@ def main(argv):
                 mirrored=options['mirrored'], lift=options['lift'],
                 regrasp_axes=list(options['regrasp_axes']), seed=_SEED.value,
                 hand_orientation=cli.hand_orientation(_HAND_ORIENTATION.value, {}).get(
-                    'hand_orientation', 'up'), sensing=results)
+                    'hand_orientation', 'up'), tolerance=_TOLERANCE.value,
+                settled_speed=_SETTLED_SPEED.value, consecutive=_CONSECUTIVE.value,
+                sensing=results)
   if _JSON.value:
     print(json.dumps(result))
   else:

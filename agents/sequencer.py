@@ -15,7 +15,9 @@ until the turn is made. What tells it a turn is made is its `sensing`:
   policy's rate (dead reckoning), and the plan is never revised; the
   orientation is read once, at the start, as the command "turn by this much".
 
-Plans stop short of the target by up to half the task's tolerance. A switch of
+Plans stop short of the target by up to half the task's tolerance. With
+consecutive goals, a new target plans again from where the object is (with
+the hand's sensing, that reading is the new command). A switch of
 axis waits, with the acting policy going on, until four fingertips hold, for a
 second at most; then, for its first 0.2 s, the new policy's action is blended
 with the old one's. With the object's pose it also sees a turn stall (the
@@ -60,8 +62,6 @@ BLEND_STEPS = 4
 # An episode's first plan starts with a turn about z (the axis of its SGS
 # grasp) unless that takes this much longer (s).
 FIRST_AXIS, FIRST_CHARGE = 'z', 6.0
-# How far (rad) a plan may stop short of the target: within the task's tolerance.
-_PLAN_TOLERANCE = reorientation.TOLERANCE / 2
 # Before a switch of axis, an object whose centre has sunk this far (m) below
 # the grasp centre is lifted back to the grasp centre's height, for this many
 # control steps (1 s) at most.
@@ -162,7 +162,8 @@ def _matrix(observation, key):
 class Sequencer(core.Actor):
   """Runs axis policies, one turn after another, towards the task's target."""
 
-  def __init__(self, policies, rates, sensing='object', lift=None, regrasp_axes=REGRASP_AXES):
+  def __init__(self, policies, rates, sensing='object', lift=None, regrasp_axes=REGRASP_AXES,
+               tolerance=reorientation.TOLERANCE):
     """Builds the sequencer.
 
     Args:
@@ -175,6 +176,8 @@ class Sequencer(core.Actor):
       regrasp_axes: the axes, of 'z' and 'x', whose stalled turns (either way
         round) are handed to the other axis to regrasp; a stalled turn about
         another goes on.
+      tolerance: the task's (rad); a plan stops short of the target by up to
+        half of it.
     """
     if sensing not in SENSING:
       raise ValueError(f'Unknown sensing {sensing!r}; allowed: {", ".join(SENSING)}.')
@@ -194,6 +197,7 @@ class Sequencer(core.Actor):
     self._sensing = sensing
     self._lift = lift
     self._regrasp_axes = tuple(regrasp_axes)
+    self._plan_tolerance = tolerance / 2
     self.turns = []  # The plan's turns still to make, the current one first.
     self.planned_turns = []  # The first plan, whole.
     self.axis = None  # The axis of the policy that acted last.
@@ -210,7 +214,7 @@ class Sequencer(core.Actor):
 
   def _plan(self, orientation, target, replan=False):
     rotation = target @ orientation.T
-    turns = reorientation.plan(rotation, self._rates, _PLAN_TOLERANCE, FIRST_AXIS,
+    turns = reorientation.plan(rotation, self._rates, self._plan_tolerance, FIRST_AXIS,
                                0.0 if replan else FIRST_CHARGE)
     if turns is None and replan:  # With z alone, the turn about z that is left.
       twist = np.arctan2(rotation[1, 0] - rotation[0, 1], rotation[0, 0] + rotation[1, 1])
@@ -272,6 +276,12 @@ class Sequencer(core.Actor):
 
   def observe(self, action, next_timestep):
     del action  # Unused.
+    target = _matrix(next_timestep.observation, 'target_orientation')
+    if not np.array_equal(target, self._target):  # A new goal (consecutive goals).
+      self._target, self._progress = target, None
+      self._orientation = _matrix(next_timestep.observation, 'object_orientation')
+      self._plan(self._orientation, target, replan=True)
+      return
     if self._sensing == 'hand':
       if self.turns and self.axis == self.turns[0][0]:
         self._turned(self._rates[self.axis] * task_module.CONTROL_TIMESTEP)

@@ -4,8 +4,10 @@ The paper learns one policy per axis of the hand and proposes to reach any
 orientation by running them in sequence; this task is what such a sequence is
 measured on. Each episode draws a target orientation of the object relative
 to the hand. The episode succeeds, and ends, when the object is within
-`TOLERANCE` of it while three or more fingertips and nothing else hold it; it
-fails when the object is dropped or after `TIME_LIMIT`.
+`TOLERANCE` of it (or the task's tolerance; settled, where asked) while three
+or more fingertips and nothing else hold it; it fails when the object is
+dropped or after `TIME_LIMIT`. With consecutive goals each success draws the
+next target and the episode counts them.
 
 Reward per control step: 1 on success, else 0. The orientation error, the
 target and the object's orientation are task observables, for a sequencer
@@ -26,6 +28,10 @@ from dmgait import task as task_module
 TOLERANCE = 0.4
 # Time for several turns at the axis policies' rates (about 1 rad/s about z).
 TIME_LIMIT = 60.0
+# Consecutive goals, as Dactyl counts them: each goal must be reached within
+# this (s), and an episode counts at most this many.
+GOAL_TIME_LIMIT = 30.0
+MAX_SUCCESSES = 50
 # Target distributions: uniform over rotations; uniform over those at least
 # 90 degrees from the start; a turn about the hand's z axis alone (what one
 # finger-gaiting policy reaches, the sequence's yardstick).
@@ -55,7 +61,8 @@ def rotation_angle(rotation):
 class Reorient(task_module.Gait):
   """Bring the object to an orientation drawn each episode, held by fingertips only."""
 
-  def __init__(self, hand, obj, initializer, targets='uniform', **gait_options):
+  def __init__(self, hand, obj, initializer, targets='uniform', tolerance=TOLERANCE,
+               settled_speed=None, consecutive=False, **gait_options):
     """Builds the task.
 
     Args:
@@ -63,11 +70,21 @@ class Reorient(task_module.Gait):
       obj: a `dmgait.objects.Object`.
       initializer: places hand and object (grasps about the hand's z axis).
       targets: one of `TARGETS` (`dmgait.suite.hand.TaskOptions` checks it).
+      tolerance: a target is reached within this angle (rad).
+      settled_speed: a target is reached only with the object turning slower
+        than this (rad/s), as Visual Dexterity counts it; None for any speed.
+      consecutive: after each success a new target, from where the object is
+        (as Dactyl counts); the episode ends at a drop, a goal not reached in
+        `GOAL_TIME_LIMIT`, or `MAX_SUCCESSES`.
       **gait_options: the options of `task.Gait` but the axis (observations,
         noise, perturbations, physics); its axis is z, the grasps' axis.
     """
     super().__init__(hand, obj, (0.0, 0.0, 1.0), initializer, **gait_options)
     self._targets = targets
+    self._tolerance = float(tolerance)
+    self._settled_speed = settled_speed
+    self._consecutive = bool(consecutive)
+    self.goal_seconds = []  # Each reached goal's time from its start (s).
     self._target = np.eye(3)
     self._error = 0.0
     self._succeeded = False
@@ -88,8 +105,13 @@ class Reorient(task_module.Gait):
 
   @property
   def succeeded(self):
-    """The object is within `TOLERANCE` of the target, held by fingertips only."""
+    """This step reached the target: within the tolerance, held by fingertips only (and settled)."""
     return self._succeeded
+
+  @property
+  def successes(self):
+    """The targets reached this episode."""
+    return len(self.goal_seconds)
 
   def set_target(self, physics, rotation):
     """Replaces this episode's target (a rotation matrix in the hand frame)."""
@@ -115,6 +137,11 @@ class Reorient(task_module.Gait):
 
   def initialize_episode(self, physics, random_state):
     super().initialize_episode(physics, random_state)
+    self.goal_seconds, self._goal_start = [], 0.0
+    self._draw_target(physics, random_state)
+    self._update_goal(physics)
+
+  def _draw_target(self, physics, random_state):
     start = self.object_orientation(physics)
     if self._targets == 'z':
       self._target = turn_matrix('z', random_state.uniform(-math.pi, math.pi)) @ start
@@ -124,24 +151,39 @@ class Reorient(task_module.Gait):
         if (self._targets == 'uniform'
             or rotation_angle(self._target @ start.T) >= FAR_ANGLE):
           break
-    self._update_goal(physics)
 
   def after_step(self, physics, random_state):
     super().after_step(physics, random_state)
     self._update_goal(physics)
+    if self._succeeded:
+      now = float(physics.time())
+      self.goal_seconds.append(now - self._goal_start)
+      if self._consecutive and self.successes < MAX_SUCCESSES:
+        self._goal_start = now
+        self._draw_target(physics, random_state)
+        self._error = self.orientation_error(physics)  # The new goal's, observed next.
 
   def _update_goal(self, physics):
     self._error = self.orientation_error(physics)
-    self._succeeded = self._error <= TOLERANCE and self._state.held_by_fingertips
+    self._succeeded = self._error <= self._tolerance and self._state.held_by_fingertips
+    if self._succeeded and self._settled_speed is not None:
+      self._succeeded = float(np.linalg.norm(self._state.angular_velocity)) < self._settled_speed
 
   def get_reward(self, physics):
     return 1.0 if self._succeeded else 0.0
 
+  def _timed_out(self, physics):
+    return self._consecutive and physics.time() - self._goal_start >= GOAL_TIME_LIMIT
+
   def should_terminate_episode(self, physics):
+    if self._consecutive:
+      return (self._state.dropped or self.successes >= MAX_SUCCESSES
+              or self._timed_out(physics))
     return self._state.dropped or self._succeeded
 
   def get_discount(self, physics):
-    return 0.0 if self._state.dropped or self._succeeded else 1.0
+    finished = self._succeeded and (not self._consecutive or self.successes >= MAX_SUCCESSES)
+    return 0.0 if self._state.dropped or finished else 1.0
 
 
 # Turns shorter than this (rad) are left out of a plan.

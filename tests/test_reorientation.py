@@ -72,9 +72,59 @@ def test_the_object_position_is_where_its_centre_is_held(make_env):
 def test_bad_targets_are_refused(make_env):
   with pytest.raises(ValueError, match="Unknown targets 'near'; allowed: uniform, far, z"):
     suite.load('hand', 'reorient_cube', task_kwargs=dict(targets='near'))
-  with pytest.raises(ValueError, match='targets is an option of the reorient tasks'):
+  with pytest.raises(ValueError, match='targets: options of the reorient tasks'):
     suite.load('hand', 'gait_cube_z', task_kwargs=dict(targets='z'))
   env = make_env('reorient_cube')
   env.reset()
   with pytest.raises(ValueError, match='3x3 rotation matrix'):
     env.task.set_target(env.physics, np.ones((3, 3)))
+
+
+def _tilted(env, angle):
+  """The object's orientation turned by `angle` (rad) about the hand's x."""
+  c, s = math.cos(angle), math.sin(angle)
+  return np.array([[1.0, 0, 0], [0, c, -s], [0, s, c]]) @ env.task.object_orientation(env.physics)
+
+
+@pytest.mark.parametrize('tolerance,reached', [(0.1, False), (0.3, True)])
+def test_a_target_is_reached_within_the_tolerance_asked(make_env, tolerance, reached):
+  env = make_env('reorient_sphere', random=0, tolerance=tolerance)
+  env.reset()
+  env.task.set_target(env.physics, _tilted(env, 0.2))
+  timestep = env.step(np.zeros(15))
+  assert env.task.grasp_state.held_by_fingertips
+  assert env.task.succeeded == reached and timestep.last() == reached
+
+
+def test_a_settled_success_waits_for_the_object_to_stop_turning(make_env):
+  env = make_env('reorient_sphere', random=0, settled_speed=0.5)
+  env.reset()
+  env.step(np.zeros(15))
+  env.task.set_target(env.physics, env.task.object_orientation(env.physics))
+  state = env.task.grasp_state
+  assert state.held_by_fingertips and np.linalg.norm(state.angular_velocity) < 0.5
+  assert env.task.succeeded  # At its target and still.
+  env.physics.data.qvel[env.physics.model.nv - 3:] = [0.0, 0.0, 2.0]  # Spun about z.
+  env.physics.forward()
+  env.task.after_step(env.physics, np.random.RandomState(0))
+  assert env.task.grasp_state.held_by_fingertips and not env.task.succeeded
+
+
+def test_consecutive_goals_draw_a_new_target_after_each_success(make_env):
+  env = make_env('reorient_sphere', random=0, consecutive=True)
+  timestep = env.reset()
+  for goal in range(3):
+    first = env.task.target.copy()
+    env.task.set_target(env.physics, env.task.object_orientation(env.physics))
+    timestep = env.step(np.zeros(15))
+    assert timestep.reward == 1.0 and not timestep.last()
+    assert env.task.successes == goal + 1
+    assert not np.allclose(env.task.target, first)  # A new goal, observed.
+    np.testing.assert_allclose(timestep.observation['target_orientation'], env.task.target.ravel())
+  # A goal not reached in its time ends the episode, as a time limit (discount 1).
+  for _ in range(round(reorientation.GOAL_TIME_LIMIT / env.control_timestep())):
+    timestep = env.step(np.zeros(15))
+    if timestep.last():
+      break
+  assert timestep.last() and (timestep.discount == 1.0 or env.task.grasp_state.dropped)
+  assert env.task.successes == 3 and len(env.task.goal_seconds) == 3

@@ -176,6 +176,8 @@ def test_bad_input_gives_one_line_errors(tmp_path, trained_run):
   one_line_error(run('evaluate.py', '--run', str(trained_run), '--hand_orientation', '[1, 2]'),
                  '--hand_orientation: hand_orientation must be one of up')
   one_line_error(run('reorient.py', '--hand_orientation', '[[1, 2'), '--hand_orientation')
+  one_line_error(run('reorient.py', '--tolerance', '0'), '--tolerance must be an angle in (0, pi)')
+  one_line_error(run('reorient.py', '--settled_speed', '-1'), '--settled_speed must be > 0')
   one_line_error(run('run_ppo.py', '--resume', '--run_dir', str(trained_run),
                      '--hand_orientation', 'down'), 'is the run\'s own on --resume')
   assert not (tmp_path / 'l').exists() and not (tmp_path / 'n').exists()  # Before any work.

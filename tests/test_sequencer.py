@@ -250,6 +250,26 @@ def test_reorient_reports_each_sensing_on_turns_about_z():
         e['dropped'] for e in sensing['episodes_detail'])
 
 
+def test_reorient_counts_consecutive_goals_within_a_tighter_tolerance_settled():
+  """Dactyl's count at DeXtreme's 0.1 rad, with Visual Dexterity's settled object."""
+  result = _reorient('--object', 'sphere', '--targets', 'z', '--init', 'fixed', '--episodes',
+                     '1', '--sensing', 'object', '--consecutive', '--tolerance', '0.1',
+                     '--settled_speed', '0.5', '--json')
+  assert result.returncode == 0, result.stderr[-3000:]
+  report = json.loads(result.stdout.strip().splitlines()[-1])
+  assert (report['tolerance'], report['settled_speed'], report['consecutive']) == (0.1, 0.5, True)
+  sensing = report['sensing']['object']
+  (episode,) = sensing['episodes_detail']
+  assert sensing['consecutive_successes_median'] == episode['successes'] == len(
+      episode['goal_seconds'])
+  assert sum(episode['goal_seconds']) <= episode['seconds'] + 1e-6
+  assert all(0 < s <= reorientation.GOAL_TIME_LIMIT for s in episode['goal_seconds'])
+  # It ended by a drop, a goal's timeout or the most goals, not the 60 s of a single goal.
+  assert (episode['dropped'] or episode['successes'] == reorientation.MAX_SUCCESSES
+          or episode['seconds'] - sum(episode['goal_seconds']) >= reorientation.GOAL_TIME_LIMIT
+          - 1e-6)
+
+
 def test_reorient_refuses_regrasps_about_an_axis_it_has_no_policy_for():
   result = _reorient('--object', 'sphere', '--regrasp_axes', 'x,y')
   assert result.returncode == 2

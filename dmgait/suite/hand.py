@@ -2,6 +2,7 @@
 
 import collections
 import dataclasses
+import math
 
 from dm_control.utils import containers
 import numpy as np
@@ -21,6 +22,7 @@ AXES = collections.OrderedDict(
 INITIALIZERS = ('sgs', 'fixed')
 NOISE_KEYS = ('q', 'q_d', 'c', 't_n')
 SGS_ONLY = ('bank_size', 'cache_dir', 'sector')  # Options of the sampler alone.
+REORIENT_ONLY = ('targets', 'tolerance', 'settled_speed', 'consecutive')
 
 
 @dataclasses.dataclass(frozen=True)
@@ -45,6 +47,11 @@ class TaskOptions:
     cache_dir: with sgs, where banks are kept; default grasps/ in $DMGAIT_CACHE or ~/.cache/dmgait.
     sector: with sgs, each finger's sector of the annulus (rad); default 40 degrees.
     targets: the reorient tasks' target orientations, one of `reorientation.TARGETS`; 'uniform'.
+    tolerance: the reorient tasks' success: within this angle (rad) of the target; 0.4.
+    settled_speed: the reorient tasks' success also needs the object's angular speed under
+      this (rad/s); default None, any speed.
+    consecutive: the reorient tasks: a new target after each success, until a drop, a goal
+      not reached in `reorientation.GOAL_TIME_LIMIT` or `reorientation.MAX_SUCCESSES`; False.
     hand_orientation: 'up' (the default), 'sideways', 'down', 'random' (each episode), or the
       hand's turn in the world as a rotation matrix or quaternion (`dmgait.hand_orientation`).
   """
@@ -64,6 +71,9 @@ class TaskOptions:
   cache_dir: str = None
   sector: float = None
   targets: str = None
+  tolerance: float = None
+  settled_speed: float = None
+  consecutive: bool = None
   hand_orientation: object = 'up'
 
   @classmethod
@@ -116,6 +126,10 @@ class TaskOptions:
     if self.targets is not None and self.targets not in reorientation.TARGETS:
       raise ValueError(f'Unknown targets {self.targets!r}; allowed: '
                        f'{", ".join(reorientation.TARGETS)}.')
+    if self.tolerance is not None and not 0 < self.tolerance < math.pi:
+      raise ValueError(f'tolerance must be an angle in (0, pi) rad, got {self.tolerance}.')
+    if self.settled_speed is not None and not self.settled_speed > 0:
+      raise ValueError(f'settled_speed must be > 0 (rad/s), got {self.settled_speed}.')
     object.__setattr__(self, 'physics', task_module.PhysicsOptions.of(self.physics))
     object.__setattr__(self, 'hand_orientation',
                        hand_orientation_module.checked(self.hand_orientation))
@@ -185,8 +199,9 @@ def gait(shape, axis, environment_kwargs=None, **task_kwargs):
     ValueError: an unknown option or a bad value, saying what is allowed.
   """
   options = TaskOptions.of(task_kwargs)
-  if options.targets is not None:
-    raise ValueError('targets is an option of the reorient tasks, not of the gait tasks.')
+  given = [name for name in REORIENT_ONLY if getattr(options, name) is not None]
+  if given:
+    raise ValueError(f'{", ".join(given)}: options of the reorient tasks, not of the gait tasks.')
   hand, obj, initializer = _entities(shape, axis, options)
   task = task_module.Gait(hand, obj, axis, initializer, **_task_arguments(options))
   return _environment(task, options, task_module.TIME_LIMIT, environment_kwargs)
@@ -200,9 +215,13 @@ def reorient(shape, environment_kwargs=None, **task_kwargs):
   """
   options = TaskOptions.of(task_kwargs)
   hand, obj, initializer = _entities(shape, AXES['z'], options)
-  task = reorientation.Reorient(hand, obj, initializer, targets=options.targets or 'uniform',
+  goals = {name: getattr(options, name) for name in REORIENT_ONLY
+           if getattr(options, name) is not None}
+  task = reorientation.Reorient(hand, obj, initializer, **goals,
                                 **_task_arguments(options))
-  return _environment(task, options, reorientation.TIME_LIMIT, environment_kwargs)
+  # Consecutive goals end the episode themselves (a drop, a goal's time, the most goals).
+  time_limit = float('inf') if options.consecutive else reorientation.TIME_LIMIT
+  return _environment(task, options, time_limit, environment_kwargs)
 
 
 def _register(shape, axis_name):
