@@ -177,7 +177,7 @@ def measure(shape, runs, mirrored, lift, regrasp_axes):
     lifter = (sequencer_module.Lift(env.physics, env.task.hand, env.task.action_scale)
               if lift and sensing == 'object' else None)
     sequencer = sequencer_module.Sequencer(actors, rates, sensing, lifter, regrasp_axes,
-                                           _TOLERANCE.value)
+                                           _TOLERANCE.value, _CONSECUTIVE.value)
     episodes = [episode(env, sequencer, video if _VIDEO.value and i == 0 and not results
                         else None) for i in range(_EPISODES.value)]
     env.close()

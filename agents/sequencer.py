@@ -163,7 +163,7 @@ class Sequencer(core.Actor):
   """Runs axis policies, one turn after another, towards the task's target."""
 
   def __init__(self, policies, rates, sensing='object', lift=None, regrasp_axes=REGRASP_AXES,
-               tolerance=reorientation.TOLERANCE):
+               tolerance=reorientation.TOLERANCE, consecutive=False):
     """Builds the sequencer.
 
     Args:
@@ -178,6 +178,8 @@ class Sequencer(core.Actor):
         another goes on.
       tolerance: the task's (rad); a plan stops short of the target by up to
         half of it.
+      consecutive: whether the task draws a new target after each success,
+        which the sequencer then plans for.
     """
     if sensing not in SENSING:
       raise ValueError(f'Unknown sensing {sensing!r}; allowed: {", ".join(SENSING)}.')
@@ -198,6 +200,7 @@ class Sequencer(core.Actor):
     self._lift = lift
     self._regrasp_axes = tuple(regrasp_axes)
     self._plan_tolerance = tolerance / 2
+    self._consecutive = consecutive
     self.turns = []  # The plan's turns still to make, the current one first.
     self.planned_turns = []  # The first plan, whole.
     self.axis = None  # The axis of the policy that acted last.
@@ -277,7 +280,7 @@ class Sequencer(core.Actor):
   def observe(self, action, next_timestep):
     del action  # Unused.
     target = _matrix(next_timestep.observation, 'target_orientation')
-    if not np.array_equal(target, self._target):  # A new goal (consecutive goals).
+    if self._consecutive and not np.array_equal(target, self._target):  # The next goal.
       self._target, self._progress = target, None
       self._orientation = _matrix(next_timestep.observation, 'object_orientation')
       self._plan(self._orientation, target, replan=True)

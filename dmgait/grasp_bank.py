@@ -7,6 +7,7 @@ to a temporary file that is renamed into place, so a reader never sees half a
 bank and an interrupted build leaves the old file intact.
 """
 
+import fcntl
 import hashlib
 import io
 import json
@@ -63,8 +64,22 @@ def _write(path, key, bank):
   atomic.write_bytes(path, buffer.getvalue())
 
 
+def _load(path, key):
+  """The bank at `path` for `key`, or None where there is none (or another, or a broken one)."""
+  if not path.exists():
+    return None
+  try:
+    return _read(path, key)
+  except Exception as e:  # A truncated or foreign file: any read error.
+    warnings.warn(f'Grasp bank {path} is unreadable ({e!r}); rebuilding it.')
+    return None
+
+
 def load_or_build(path, key, build):
   """Returns the bank at `path` for `key`, building and saving it if needed.
+
+  Processes that need the same missing bank build it once: the others wait
+  for it (a lock beside it) and read it.
 
   Args:
     path: where the bank lives.
@@ -73,14 +88,14 @@ def load_or_build(path, key, build):
       `contacts` (one row per grasp) and the int `attempts`.
   """
   path = pathlib.Path(path)
-  if path.exists():
-    try:
-      bank = _read(path, key)
-    except Exception as e:  # A truncated or foreign file: any read error.
-      warnings.warn(f'Grasp bank {path} is unreadable ({e!r}); rebuilding it.')
-    else:
-      if bank is not None:
-        return bank
-  bank = build()
-  _write(path, key, bank)
+  bank = _load(path, key)
+  if bank is not None:
+    return bank
+  path.parent.mkdir(parents=True, exist_ok=True)
+  with open(path.with_suffix('.lock'), 'w') as lock:
+    fcntl.flock(lock, fcntl.LOCK_EX)  # Released when the file closes, or the process dies.
+    bank = _load(path, key)  # Built while this process waited.
+    if bank is None:
+      bank = build()
+      _write(path, key, bank)
   return bank

@@ -16,7 +16,12 @@ BANK_SIZE = 12
 
 @pytest.fixture(autouse=True, scope='session')
 def grasp_cache(tmp_path_factory):
-  path = tmp_path_factory.mktemp('grasp_cache')
+  """One cache for the test processes of a run: each bank is built once, by one of them."""
+  root = tmp_path_factory.getbasetemp()
+  if os.environ.get('PYTEST_XDIST_WORKER'):
+    root = root.parent  # pytest-xdist's workers' temp dirs share this one.
+  path = root / 'grasp_cache'
+  path.mkdir(exist_ok=True)
   old = os.environ.get('DMGAIT_CACHE')
   os.environ['DMGAIT_CACHE'] = str(path)
   yield path

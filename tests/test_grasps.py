@@ -1,6 +1,8 @@
 """Stable Grasp Sampling and its bank on disk; the fixed baseline."""
 
 import os
+import subprocess
+import sys
 
 import mujoco
 import numpy as np
@@ -132,7 +134,8 @@ def test_bank_writes_are_atomic(tmp_path, monkeypatch):
   with pytest.raises(KeyboardInterrupt):
     grasp_bank.load_or_build(path, 'other key', build)
   assert str(np.load(path)['key']) == 'key', 'the old bank was damaged'
-  assert os.listdir(tmp_path) == ['bank.npz'], 'a temporary file was left behind'
+  left = [name for name in os.listdir(tmp_path) if name != 'bank.lock']  # The builders' lock.
+  assert left == ['bank.npz'], 'a temporary file was left behind'
 
 
 def test_fixed_grasp_has_all_five_fingertips(make_env):
@@ -178,3 +181,18 @@ def test_the_turn_about_the_task_axis_of_a_known_rotation(rotation_axis, expecte
   mujoco.mju_mulQuat(after, step, start)  # 0.1 rad about rotation_axis, in the axis' frame.
   assert geometry.turn_about(np.array([0.0, 0.0, 1.0]), start, after) == pytest.approx(
       expected, abs=1e-9)
+
+
+def test_processes_that_need_the_same_missing_bank_build_it_once(tmp_path):
+  script = ('from dmgait import suite\n'
+            'env = suite.load("hand", "gait_cube_z", task_kwargs=dict(bank_size=150))\n'
+            'env.reset()\n'
+            'print(env.task.initializer.bank["qpos"].sum())\n')
+  env = dict(os.environ, DMGAIT_CACHE=str(tmp_path), MUJOCO_GL='osmesa')
+  processes = [subprocess.Popen([sys.executable, '-c', script], env=env, text=True,
+                                stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+               for _ in range(2)]
+  results = [p.communicate(timeout=300) for p in processes]
+  assert all(p.returncode == 0 for p in processes), [err[-2000:] for _, err in results]
+  assert sum('Sampling stable grasps' in err for _, err in results) == 1  # The other waited.
+  assert results[0][0] == results[1][0]  # And read the same bank.

@@ -39,7 +39,8 @@ def test_a_pip_user_runs_the_readmes_shipped_policy_in_a_clean_environment(wheel
   venv = tmp_path / 'venv'
   subprocess.run([sys.executable, '-m', 'venv', str(venv)], check=True)
   python = str(venv / 'bin' / 'python')
-  subprocess.run([python, '-m', 'pip', 'install', '-q', '-c', os.path.join(ROOT, 'constraints.txt'),
+  subprocess.run([python, '-m', 'pip', 'install', '-q', '--no-compile', '-c',
+                  os.path.join(ROOT, 'constraints.txt'),
                   str(wheel)], check=True, capture_output=True)
   readme = open(os.path.join(ROOT, 'README.md')).read()
   (block,) = [b for b in re.findall(r'```python\n(.*?)```', readme, re.S) if 'policies' in b]

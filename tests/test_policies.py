@@ -38,7 +38,8 @@ def test_a_shipped_policy_acts_as_its_run_does(name):
   policy = policies.load(name)
   settings, config, saved = loading.load_run(policy.run)
   assert (policy.task, policy.task_kwargs) == (settings['task'], loading.task_kwargs(settings))
-  env = suite.load('hand', policy.task, task_kwargs=dict(policy.task_kwargs, random=0))
+  env = suite.load('hand', policy.task, task_kwargs=dict(policy.task_kwargs, random=0,
+                                                          bank_size=20))  # A small SGS bank.
   actor = loading.greedy_actor(config, saved, collection.observation_keys(env),
                                env.action_spec().shape[0])
   timestep = env.reset()

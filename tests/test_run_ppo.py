@@ -111,7 +111,7 @@ def test_a_run_with_wide_sectors_an_action_scale_physics_pushes_and_a_sink_cost_
   result = run('run_ppo.py', '--num_steps', '512', '--num_workers', '1', '--run_dir',
                str(run_dir), '--task_kwargs', json.dumps(dict(
                    sector=np.deg2rad(72), action_scale=0.04, physics=dict(timestep=0.005),
-                   perturbation_force=20, sink_cost=5)), *TINY)
+                   perturbation_force=20, sink_cost=5, bank_size=50)), *TINY)
   assert result.returncode == 0, result.stderr[-3000:]
   recorded = json.loads((run_dir / 'config.json').read_text())['task_kwargs']
   physics = dict(dataclasses.asdict(task_module.PHYSICS), timestep=0.005)
