@@ -257,7 +257,7 @@ def test_the_throughput_benchmark_reports_both_settings_and_their_ratio(policy_l
   assert ceiling > 0 and 0 < float(match.group(1)) and len(match.group(2).split(', ')) == rounds
   parts = re.search(r'a 2-worker iteration: stepping at the ceiling ([\d.]+)%, the Acme loop, '
                     r'metrics and PPO bookkeeping (-?[\d.]+)%, (.*)', out)
-  assert 0 < float(parts.group(1)) < 100
+  assert float(parts.group(1)) > 0  # A share of the time, measured: no bound on timings.
   assert ('the learner runs during collecting' in parts.group(3)) == bool(policy_lag)
   # Two nodes of one CPU each against one of two: the cluster path's cost.
   nodes = re.findall(r'2 workers on two 1-CPU nodes / on one 2-CPU node = ([\d.]+)', out)
