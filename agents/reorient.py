@@ -145,7 +145,7 @@ def chosen(shape):
   return runs, {k: pair[k] if v is None else v for k, v in given.items()}
 
 
-def measure(shape, runs, mirrored, lift, regrasp_axes):
+def measure(shape, runs, goals, mirrored, lift, regrasp_axes):
   """Each sensing's report over the same targets, the rates, and the first episode's frames."""
   from dmgait import suite  # pylint: disable=g-import-not-at-top
   from agents.ppo import collection  # pylint: disable=g-import-not-at-top
@@ -153,12 +153,6 @@ def measure(shape, runs, mirrored, lift, regrasp_axes):
     policies, rates, settings = load_runs(runs)
   except checkpoints.CheckpointError as e:
     cli.fail(f'{e}; train the axis policies first (agents/run_ppo.py)')
-
-  goals = dict(tolerance=_TOLERANCE.value, **cli.hand_orientation(_HAND_ORIENTATION.value, {}))
-  if _SETTLED_SPEED.value is not None:
-    goals['settled_speed'] = _SETTLED_SPEED.value
-  if _CONSECUTIVE.value:
-    goals['consecutive'] = True
 
   def make_env():
     return suite.load('hand', f'reorient_{shape}', task_kwargs=loading.task_kwargs(
@@ -219,21 +213,25 @@ def main(argv):
     cli.fail(f'--sensing takes {", ".join(sequencer_module.SENSING)}, got {_SENSING.value}')
   if not set(_REGRASP_AXES.value or ()) <= {'z', 'x'}:
     cli.fail(f'--regrasp_axes takes z and x, or nothing for no regrasps; got {_REGRASP_AXES.value}')
-  cli.hand_orientation(_HAND_ORIENTATION.value, {})  # Checked before any work.
+  # The task's options of the goals and the mounting, checked before any work.
+  goals = dict(tolerance=_TOLERANCE.value, **cli.hand_orientation(_HAND_ORIENTATION.value, {}))
   if not 0 < _TOLERANCE.value < np.pi:
     cli.fail(f'--tolerance must be an angle in (0, pi) rad, got {_TOLERANCE.value}')
   if _SETTLED_SPEED.value is not None and not _SETTLED_SPEED.value > 0:
     cli.fail(f'--settled_speed must be > 0 (rad/s), got {_SETTLED_SPEED.value}')
+  if _SETTLED_SPEED.value is not None:
+    goals['settled_speed'] = _SETTLED_SPEED.value
+  if _CONSECUTIVE.value:
+    goals['consecutive'] = True
   runs, options = chosen(shape)
-  results, rates, video = measure(shape, runs, **options)
+  results, rates, video = measure(shape, runs, goals, **options)
   if _VIDEO.value:
     import imageio  # pylint: disable=g-import-not-at-top
     imageio.mimwrite(_VIDEO.value, video, fps=round(1 / task_module.CONTROL_TIMESTEP))
   result = dict(object=shape, targets=_TARGETS.value, runs=runs, rates_rad_per_s=rates,
                 mirrored=options['mirrored'], lift=options['lift'],
                 regrasp_axes=list(options['regrasp_axes']), seed=_SEED.value,
-                hand_orientation=cli.hand_orientation(_HAND_ORIENTATION.value, {}).get(
-                    'hand_orientation', 'up'), tolerance=_TOLERANCE.value,
+                hand_orientation=goals.get('hand_orientation', 'up'), tolerance=_TOLERANCE.value,
                 settled_speed=_SETTLED_SPEED.value, consecutive=_CONSECUTIVE.value,
                 sensing=results)
   if _JSON.value:
