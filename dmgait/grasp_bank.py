@@ -5,6 +5,11 @@ and of the sampler's parameters. Loading checks the key; a bank with another key
 is rebuilt, and a file that cannot be read is rebuilt with a warning. Writes go
 to a temporary file that is renamed into place, so a reader never sees half a
 bank and an interrupted build leaves the old file intact.
+
+The banks of every registered task's default and training options ship with
+the package (`shipped_dir`, written by `agents/export_grasp_banks.py`), so a
+first `suite.load` starts at once; one whose key no longer matches (another
+MuJoCo, a changed model) is passed over and built into the cache as any other.
 """
 
 import fcntl
@@ -33,6 +38,11 @@ def default_dir() -> pathlib.Path:
   return cache_root() / 'grasps'
 
 
+def shipped_dir() -> pathlib.Path:
+  """Where the package's own banks lie, read-only: `grasps/` beside this module."""
+  return pathlib.Path(__file__).parent / 'grasps'
+
+
 def model_key(model: mujoco.MjModel, params: dict) -> str:
   """A hash of the compiled model's binary and of the sampler's parameters."""
   buffer = np.zeros(mujoco.mj_sizeModel(model), np.uint8)
@@ -58,7 +68,8 @@ def _read(path, key):
   return arrays
 
 
-def _write(path, key, bank):
+def save(path, key, bank):
+  """Writes `bank` under `key` to `path`, atomically."""
   buffer = io.BytesIO()
   np.savez(buffer, key=np.array(key), **bank)
   atomic.write_bytes(path, buffer.getvalue())
@@ -78,6 +89,7 @@ def _load(path, key):
 def load_or_build(path, key, build):
   """Returns the bank at `path` for `key`, building and saving it if needed.
 
+  A bank of the same name and key in `shipped_dir` is taken first.
   Processes that need the same missing bank build it once: the others wait
   for it (a lock beside it) and read it.
 
@@ -88,14 +100,15 @@ def load_or_build(path, key, build):
       `contacts` (one row per grasp) and the int `attempts`.
   """
   path = pathlib.Path(path)
-  bank = _load(path, key)
-  if bank is not None:
-    return bank
+  for found in (shipped_dir() / path.name, path):
+    bank = _load(found, key)
+    if bank is not None:
+      return bank
   path.parent.mkdir(parents=True, exist_ok=True)
   with open(path.with_suffix('.lock'), 'w') as lock:
     fcntl.flock(lock, fcntl.LOCK_EX)  # Released when the file closes, or the process dies.
     bank = _load(path, key)  # Built while this process waited.
     if bank is None:
       bank = build()
-      _write(path, key, bank)
+      save(path, key, bank)
   return bank

@@ -9,6 +9,7 @@ import socket
 import subprocess
 import sys
 import tempfile
+import time
 
 import pytest
 
@@ -55,8 +56,18 @@ def cli_cluster():
       assert started.returncode == 0, started.stderr[-3000:]
     yield address, env
   finally:
-    subprocess.run(['pkill', '-f', str(root / 'ray')], check=False)
+    _stop(str(root / 'ray'))
     shutil.rmtree(root, ignore_errors=True)
+
+
+def _stop(pattern, grace_s=10.0):
+  """Ends the processes whose command line holds `pattern`: politely, then for sure."""
+  subprocess.run(['pkill', '-f', pattern], check=False)
+  deadline = time.time() + grace_s
+  while time.time() < deadline and subprocess.run(['pgrep', '-f', pattern],
+                                                  capture_output=True).returncode == 0:
+    time.sleep(0.2)
+  subprocess.run(['pkill', '-9', '-f', pattern], check=False)
 
 
 def test_a_run_joins_a_cli_cluster_with_its_token_and_collects_on_both_nodes(

@@ -8,6 +8,8 @@ import mujoco
 import numpy as np
 import pytest
 
+from agents import export_grasp_banks
+from agents.ppo import loading
 from dmgait import geometry
 from dmgait import grasp_bank
 from dmgait import suite
@@ -196,3 +198,41 @@ def test_processes_that_need_the_same_missing_bank_build_it_once(tmp_path):
   assert all(p.returncode == 0 for p in processes), [err[-2000:] for _, err in results]
   assert sum('Sampling stable grasps' in err for _, err in results) == 1  # The other waited.
   assert results[0][0] == results[1][0]  # And read the same bank.
+
+
+def _shipped_bank(task_name, task_kwargs, cache):
+  """The name of the bank `task_name` resets to, and whether it came without a build."""
+  env = suite.load('hand', task_name, task_kwargs=dict(task_kwargs, cache_dir=str(cache)))
+  env.reset()
+  sampler = env.task.initializer
+  name = os.path.basename(sampler.bank_path(sampler.bank_key))
+  env.close()
+  return name, not os.listdir(cache)
+
+
+@pytest.mark.parametrize('task_name', [task for _, task in suite.ALL_TASKS])
+def test_every_task_starts_from_its_shipped_bank_by_default_and_in_training(task_name, tmp_path):
+  for options in ({}, loading.training_task_kwargs({})):
+    name, shipped = _shipped_bank(task_name, options, tmp_path)
+    assert shipped, f'{task_name} {options}: {name} was built; run agents/export_grasp_banks.py'
+    assert (grasp_bank.shipped_dir() / name).is_file()
+
+
+def test_the_shipped_banks_are_exactly_the_exporters(tmp_path):
+  names = {export_grasp_banks.bank_of(task, options)[0]
+           for task, options in export_grasp_banks.shipped_options()}
+  assert names == {p.name for p in grasp_bank.shipped_dir().glob('*.npz')}
+
+
+@pytest.mark.parametrize('task_name, options', [
+    ('gait_cube_z', {}), ('gait_sphere_x', loading.training_task_kwargs({}))])
+def test_a_shipped_bank_is_what_sampling_builds(task_name, options, tmp_path):
+  name, _ = _shipped_bank(task_name, options, tmp_path)
+  shipped = np.load(grasp_bank.shipped_dir() / name)
+  env = suite.load('hand', task_name,
+                   task_kwargs=dict(options, bank_size=15, cache_dir=str(tmp_path)))
+  env.reset()  # Built here: another bank_size is another key.
+  built = env.task.initializer.bank
+  for array in ('qpos', 'qvel', 'ctrl', 'contacts'):
+    np.testing.assert_array_equal(built[array], shipped[array][:15])
+  env.close()

@@ -1,4 +1,4 @@
-"""The wheel carries the MJCF and the policies; the render command writes a video (OSMesa)."""
+"""The wheel carries the MJCF, the policies and the grasp banks; the render command writes a video (OSMesa)."""
 
 import json
 import os
@@ -10,6 +10,8 @@ import zipfile
 
 import imageio
 import pytest
+
+from dmgait import grasp_bank
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -24,13 +26,14 @@ def wheel(tmp_path_factory):
   return out / name
 
 
-def test_wheel_holds_the_mjcf_and_the_policies(wheel):
+def test_wheel_holds_the_mjcf_the_policies_and_the_grasp_banks(wheel):
   names = set(zipfile.ZipFile(wheel).namelist())
   expected = {'dmgait/xml/hand.xml', 'dmgait/xml/arena.xml', 'dmgait/xml/objects/common.xml'}
   expected |= {f'dmgait/xml/objects/{shape}.xml' for shape in
                ('sphere', 'cylinder', 'cube', 'icosahedron', 'dodecahedron')}
   expected |= {'dmgait/policies/shipped/index.json', 'dmgait/policies/shipped/gait_cube_z.npz'}
-  assert expected <= names
+  expected |= {f'dmgait/grasps/{p.name}' for p in grasp_bank.shipped_dir().glob('*.npz')}
+  assert len(expected) > 30 and expected <= names
 
 
 def test_a_pip_user_runs_the_readmes_shipped_policy_in_a_clean_environment(wheel, tmp_path):
@@ -61,9 +64,11 @@ def test_a_pip_user_runs_the_readmes_shipped_policy_in_a_clean_environment(wheel
       print(json.dumps(dict(rotation_rad=env.summary()['rotation_rad'],
                             available=policies.available())))
       """)
+  cache = tmp_path / 'cache'  # Empty: the grasps come from the wheel.
   result = subprocess.run([python, '-c', script], cwd=tmp_path, capture_output=True, text=True,
-                          env=dict(os.environ, MUJOCO_GL='osmesa'))
+                          env=dict(os.environ, MUJOCO_GL='osmesa', DMGAIT_CACHE=str(cache)))
   assert result.returncode == 0, result.stderr[-3000:]
+  assert 'Sampling stable grasps' not in result.stderr and not cache.exists()
   summary = json.loads(result.stdout.strip().splitlines()[-1])
   assert len(summary['available']) == 20
   assert summary['rotation_rad'] > 5.0  # The cube's gait: about 29 rad in 30 s.

@@ -38,6 +38,11 @@ class SettledGrasps(composer.Initializer):
     return self._bank
 
   @property
+  def bank_key(self):
+    """The key of the bank in use (`grasp_bank.model_key`), None before the first reset."""
+    return self._bank_key
+
+  @property
   def acceptance_rate(self):
     return len(self._bank['qpos']) / self._bank['attempts']
 

@@ -1,0 +1,60 @@
+"""Writes the grasp banks that ship with the package (`grasp_bank.shipped_dir`).
+
+    python agents/export_grasp_banks.py [--out dmgait/grasps]
+
+One bank for each registered task's default options (what `suite.load` uses)
+and one for its training options (`loading.TRAINING_TASK_KWARGS`, what
+`run_ppo.py` uses), taken from the cache or built there first. The directory is
+emptied of other banks: it holds exactly these.
+"""
+
+import pathlib
+
+from agents import cli  # First: importing agents sets the process's defaults.
+from absl import app
+from absl import flags
+
+from agents.ppo import loading
+from dmgait import grasp_bank
+
+_OUT = flags.DEFINE_string('out', str(grasp_bank.shipped_dir()), 'Directory to write them to.')
+
+
+def shipped_options():
+  """(task, task options) of every bank that ships: each SGS task's defaults and training's."""
+  from dmgait import suite  # pylint: disable=g-import-not-at-top
+  return [(task, options) for _, task in suite.ALL_TASKS
+          for options in ({}, loading.training_task_kwargs({}))]
+
+
+def bank_of(task, task_kwargs):
+  """(file name, key, bank) of the grasps `task` resets to under `task_kwargs`."""
+  from dmgait import suite  # pylint: disable=g-import-not-at-top
+  env = suite.load('hand', task, task_kwargs=task_kwargs)
+  try:
+    env.reset()
+    sampler = env.task.initializer
+    key = sampler.bank_key
+    return pathlib.Path(sampler.bank_path(key)).name, key, sampler.bank
+  finally:
+    env.close()
+
+
+def main(argv):
+  del argv
+  out = pathlib.Path(_OUT.value)
+  cli.check_output(out, '--out')
+  out.mkdir(exist_ok=True)
+  written = set()
+  for task, task_kwargs in shipped_options():
+    name, key, bank = bank_of(task, task_kwargs)
+    grasp_bank.save(out / name, key, bank)
+    written.add(name)
+    print(f'{task:24s} {"training" if task_kwargs else "default":8s} {name}')
+  for stale in set(p.name for p in out.glob('*.npz')) - written:
+    (out / stale).unlink()
+  print(f'{len(written)} banks in {out}')
+
+
+if __name__ == '__main__':
+  app.run(main)
