@@ -1,6 +1,6 @@
 """The paper's figures, regenerated from the committed runs.
 
-    python agents/figures.py fig6|fig7|fig8|fig9|reorientation|seeds
+    python agents/figures.py fig6|fig7|fig8|fig9|orientation|reorientation|seeds
 
 fig6: learning curves of the axis policies, as the paper's Fig. 6: episode
 return (top) and radians turned per episode (bottom) against environment
@@ -32,6 +32,12 @@ fig9: the observation ablations, as the paper's Fig. 9: the learning curves of
 `runs/ablations/<n>/` for the paper's twelve observation sets on the cube
 (`studies.ABLATIONS`), with the steps to the click and the final radians.
 
+orientation: every axis policy (`runs/gait_<object>_<axis>`, trained palm up,
+and `runs/any_orientation/gait_<object>_<axis>`, trained over random
+orientations) with the hand turned about its x axis by each of `--tilts`
+degrees, from SGS grasps settled under that gravity: median radians per 30 s
+and drop rate against the tilt, `--episodes` a tilt.
+
 seeds: each task's seeds (`runs/seeds/<task>/`, and `runs/<task>/` where it
 is one of them) with the interquartile means and stratified-bootstrap
 intervals of rliable (Agarwal et al. 2021), a performance profile, and Fig. 6
@@ -61,10 +67,15 @@ from dmgait import objects
 
 _RUNS = flags.DEFINE_string('runs', 'runs', 'Where the runs live, one directory per task.')
 _OUT = flags.DEFINE_string('out', 'runs/figures', 'Where the figure and its numbers go.')
-_EPISODES = flags.DEFINE_integer('episodes', 20, 'fig7, fig8: episodes per evaluation (a level, a cell).')
+_EPISODES = flags.DEFINE_integer('episodes', 20,
+                                 'fig7, fig8, orientation: episodes per evaluation (a level, a cell).')
 _LEVELS = flags.DEFINE_integer('levels', 5, 'fig7: levels of each disturbance, from none to its largest.')
-_SEED = flags.DEFINE_integer('seed', 1000, 'fig7, fig8: seed of the evaluation episodes, the same for each.')
-_PROCESSES = flags.DEFINE_integer('processes', os.cpu_count(), 'fig7, fig8: evaluations run at once.')
+_SEED = flags.DEFINE_integer('seed', 1000,
+                             'fig7, fig8, orientation: seed of the evaluation episodes, the same for each.')
+_TILTS = flags.DEFINE_list('tilts', ['0', '30', '60', '90', '135', '180'],
+                           'orientation: the hand\'s turns about its x axis, in degrees.')
+_PROCESSES = flags.DEFINE_integer('processes', os.cpu_count(),
+                                  'fig7, fig8, orientation: evaluations run at once.')
 _AXES = (('z', 'finger-gaiting about z'), ('x', 'finger-pivoting about x'))
 # The paper's steps to the click (millions, read off its Fig. 6), by axis and object.
 PAPER_CLICK_M = dict(
@@ -378,6 +389,57 @@ def fig8(runs, out, episodes, seed, processes):
   return numbers
 
 
+_MOUNTINGS = (('', 'trained palm up', '--'), ('any_orientation/', 'trained at random orientations', '-'))
+
+
+def orientation(runs, out, tilts_deg, episodes, seed, processes):
+  """Evaluates and draws the axis policies with the hand turned about x; returns the numbers."""
+  names = _runs_of(runs, [f'{prefix}gait_{shape}_{axis}' for axis, _ in _AXES
+                          for shape in objects.SHAPES for prefix, _, _ in _MOUNTINGS])
+  if not names:
+    cli.fail(f'no axis runs in {runs}: expected gait_<object>_<z|x> '
+             '(and any_orientation/gait_<object>_<z|x>)')
+  try:
+    tilts = [float(t) for t in tilts_deg]
+  except ValueError:
+    tilts = []
+  if not tilts or not all(0.0 <= t <= 180.0 for t in tilts):
+    cli.fail(f'--tilts must be degrees in [0, 180], comma-separated; got {",".join(tilts_deg)}')
+  by_path = studies.orientation([str(pathlib.Path(runs) / n) for n in names], tilts,
+                                episodes, seed, processes)
+  numbers = dict(episodes=episodes, seed=seed, tilts_deg=tilts,
+                 runs=dict(zip(names, by_path.values())))
+  pyplot = _pyplot()
+  rows = (('rotation_rad_median', 'median radians / 30 s'), ('drop_rate', 'drop rate'))
+  figure, panels = pyplot.subplots(len(rows), len(_AXES), figsize=(11, 7), sharex=True,
+                                   squeeze=False)
+  colours = dict(zip(objects.SHAPES, pyplot.rcParams['axes.prop_cycle'].by_key()['color']))
+  for column, (axis, title) in enumerate(_AXES):
+    for name in names:
+      prefix, label, style = next(m for m in _MOUNTINGS[::-1] if name.startswith(m[0]))
+      shape = name[len(prefix) + len('gait_'):-len('_z')]
+      if not name.endswith(f'_{axis}'):
+        continue
+      for row, (key, _) in enumerate(rows):
+        panels[row][column].plot(tilts, numbers['runs'][name][key], style, marker='o', ms=3,
+                                 color=colours[shape], label=f'{shape}, {label}')
+    panels[0][column].set_title(title)
+    panels[-1][column].set_xlabel('hand turned about x (°): 0 palm up, 90 sideways, 180 down')
+    for row, (_, label) in enumerate(rows):
+      panels[row][column].grid(alpha=0.3)
+      panels[row][0].set_ylabel(label)
+  for panel in panels[0]:
+    if panel.lines:
+      panel.legend(fontsize=7)
+  _save(figure, numbers, out, 'orientation')
+  print(f'{"run":36s} ' + ''.join(f'{t:>14g}°' for t in tilts))
+  for name in names:
+    sweep = numbers['runs'][name]
+    print(f'{name:36s} ' + ''.join(f'{r:7.2f} ({d:4.0%})' for r, d in
+                                   zip(sweep['rotation_rad_median'], sweep['drop_rate'])))
+  return numbers
+
+
 def _ablation(runs, number):
   """Ablation `number`'s trained stages: (task, rows, settings, offset) each, first to last.
 
@@ -650,7 +712,7 @@ def seeds_table(numbers):
 
 
 def main(argv):
-  commands = ('fig6', 'fig7', 'fig8', 'fig9', 'reorientation', 'seeds')
+  commands = ('fig6', 'fig7', 'fig8', 'fig9', 'orientation', 'reorientation', 'seeds')
   if len(argv) != 2 or argv[1] not in commands:
     cli.fail(f'usage: python agents/figures.py {"|".join(commands)}')
   name = argv[1]
@@ -662,6 +724,9 @@ def main(argv):
     fig8(_RUNS.value, _OUT.value, _EPISODES.value, _SEED.value, _PROCESSES.value)
   elif name == 'fig9':
     fig9(_RUNS.value, _OUT.value)
+  elif name == 'orientation':
+    orientation(_RUNS.value, _OUT.value, _TILTS.value, _EPISODES.value, _SEED.value,
+                _PROCESSES.value)
   elif name == 'seeds':
     print(seeds_table(seeds(_RUNS.value, _OUT.value)))
   else:

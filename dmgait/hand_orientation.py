@@ -19,12 +19,13 @@ RANDOM = 'random'
 GRAVITY = np.array([0.0, 0.0, -9.81])
 
 
-def _about_x(angle):
+def about_x(angle):
+  """The hand turned by `angle` (rad) about its x axis: palm up at 0, sideways at π/2, down at π."""
   c, s = math.cos(angle), math.sin(angle)
   return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
 
 
-_ROTATIONS = dict(up=np.eye(3), sideways=_about_x(math.pi / 2), down=_about_x(math.pi))
+_ROTATIONS = dict(up=np.eye(3), sideways=about_x(math.pi / 2), down=about_x(math.pi))
 
 
 def checked(value):

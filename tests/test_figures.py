@@ -125,6 +125,7 @@ def _linked_runs(tmp_path, *names):
   runs = tmp_path / 'runs'
   runs.mkdir()
   for name in names:
+    (runs / name).parent.mkdir(parents=True, exist_ok=True)
     os.symlink(os.path.join(ROOT, 'runs', name), runs / name)
   return runs
 
@@ -165,6 +166,30 @@ def test_fig7_and_fig8_evaluate_the_shipped_policy_as_evaluate_does(tmp_path):
   assert transfer['sets']['without q_d']['runs'] == []
   assert 'not trained' in result.stdout
 
+
+
+def test_orientation_evaluates_both_mountings_of_a_policy_as_evaluate_does(tmp_path):
+  runs = _linked_runs(tmp_path, 'gait_sphere_z', 'any_orientation/gait_sphere_z')
+  out = tmp_path / 'figures'
+  result = _figures('orientation', '--runs', str(runs), '--out', str(out), '--tilts', '180',
+                    '--episodes', '1', '--processes', '2')
+  assert result.returncode == 0, result.stderr[-2000:]
+  numbers = json.loads((out / 'orientation.json').read_text())
+  assert list(numbers['runs']) == ['gait_sphere_z', 'any_orientation/gait_sphere_z']
+  assert numbers['tilts_deg'] == [180.0]
+  evaluated = subprocess.run(
+      [sys.executable, os.path.join(ROOT, 'agents', 'evaluate.py'), '--run',
+       str(runs / 'any_orientation/gait_sphere_z'), '--episodes', '1', '--hand_orientation',
+       'down', '--json'],
+      capture_output=True, text=True, cwd=ROOT, env=dict(os.environ, PYTHONWARNINGS='ignore'))
+  assert evaluated.returncode == 0, evaluated.stderr[-2000:]
+  palm_down = numbers['runs']['any_orientation/gait_sphere_z']
+  assert palm_down['rotation_rad_median'] == [json.loads(evaluated.stdout)['rotation_rad_median']]
+  assert (out / 'orientation.png').stat().st_size > 10000
+  assert 'any_orientation/gait_sphere_z' in result.stdout
+  for tilts in ('200', 'up'):
+    refused = _figures('orientation', '--runs', str(runs), '--out', str(out), '--tilts', tilts)
+    assert refused.returncode == 2 and '--tilts must be degrees in [0, 180]' in refused.stderr
 
 def _copy_run(source, target, observations=None, **settings):
   """A run's metrics and config (changed by `settings`, and its observations) copied to `target`."""

@@ -8,11 +8,12 @@ import mujoco
 import numpy as np
 import pytest
 
-from agents import export_grasp_banks
 from agents.ppo import loading
 from dmgait import geometry
 from dmgait import grasp_bank
 from dmgait import suite
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
 def _bank_file(directory):
@@ -218,10 +219,19 @@ def test_every_task_starts_from_its_shipped_bank_by_default_and_in_training(task
     assert (grasp_bank.shipped_dir() / name).is_file()
 
 
-def test_the_shipped_banks_are_exactly_the_exporters(tmp_path):
-  names = {export_grasp_banks.bank_of(task, options)[0]
-           for task, options in export_grasp_banks.shipped_options()}
-  assert names == {p.name for p in grasp_bank.shipped_dir().glob('*.npz')}
+def test_the_export_command_writes_exactly_the_shipped_banks(tmp_path):
+  out = tmp_path / 'grasps'
+  out.mkdir()
+  (out / 'stale.npz').write_bytes(b'a bank of before')
+  result = subprocess.run([sys.executable, 'agents/export_grasp_banks.py', '--out', str(out)],
+                          cwd=ROOT, capture_output=True, text=True,
+                          env=dict(os.environ, DMGAIT_CACHE=str(tmp_path / 'cache')))
+  assert result.returncode == 0, result.stderr[-3000:]
+  shipped = sorted(p.name for p in grasp_bank.shipped_dir().glob('*.npz'))
+  assert sorted(p.name for p in out.glob('*.npz')) == shipped
+  assert f'{len(shipped)} banks in {out}' in result.stdout
+  for name in shipped:  # Read from the package, written again bit for bit.
+    assert (out / name).read_bytes() == (grasp_bank.shipped_dir() / name).read_bytes(), name
 
 
 @pytest.mark.parametrize('task_name, options', [

@@ -1,6 +1,6 @@
-"""The paper's analyses of the z-axis policies (Sec. V): what each evaluates or reads.
+"""Analyses of trained policies, the paper's (Sec. V) and the hand turned: what each evaluates.
 
-Robustness (Fig. 7) and transfer (Fig. 8) are many evaluations of trained
+Robustness (Fig. 7), transfer (Fig. 8) and orientation are many evaluations of trained
 runs, each as `agents/evaluate.py` makes them; they run in parallel processes,
 one per core, since each is independent. The ablations (Fig. 9) are training
 runs, one per observation set.
@@ -9,11 +9,13 @@ runs, one per observation set.
 from concurrent import futures
 import functools
 import json
+import math
 import multiprocessing
 
 import numpy as np
 
 from agents.ppo import evaluation
+from dmgait import hand_orientation
 
 # Fig. 7's disturbances: (name, what it disturbs, its largest level, unit).
 # The sensor noises are white, per step: joint positions (rad), contact
@@ -143,3 +145,18 @@ def transfer(runs, tasks, episodes, seed, processes):
   evaluations = [dict(run_dir=run, task=task) for run in runs for task in tasks]
   results = iter(evaluate_all(evaluations, episodes, seed, processes))
   return {run: {task: next(results) for task in tasks} for run in runs}
+
+
+def orientation(runs, tilts_deg, episodes, seed, processes):
+  """The orientation figure's numbers: each run with the hand turned about x by each tilt.
+
+  Returns {run: kept numbers, each a list over `tilts_deg`}.
+  """
+  turns = [hand_orientation.about_x(math.radians(t)).tolist() for t in tilts_deg]
+  evaluations = [dict(run_dir=run, hand_orientation=turn) for run in runs for turn in turns]
+  results = iter(evaluate_all(evaluations, episodes, seed, processes))
+  numbers = {}
+  for run in runs:
+    sweep = [next(results) for _ in tilts_deg]
+    numbers[run] = dict(tilts_deg=list(tilts_deg), **{k: [r[k] for r in sweep] for k in KEPT})
+  return numbers
