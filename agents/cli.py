@@ -35,6 +35,13 @@ def task_kwargs(text, flag='--task_kwargs'):
   return value
 
 
+def randomization(name, task_options):
+  """`task_options` with --randomization's `name` (none, train, held_out) over them, if given."""
+  if name is None:
+    return task_options
+  return dict(task_options, randomization=None if name == 'none' else name)
+
+
 def hand_orientation(text, task_options):
   """`task_options` with --hand_orientation's `text` over them, where it is given.
 

@@ -32,6 +32,7 @@ _SEED = flags.DEFINE_integer('seed', 1000, 'Seed of the evaluation episodes.')
 _INIT = flags.DEFINE_enum('init', None, ['sgs', 'fixed'], 'Initial states; default the run\'s.')
 _TASK_KWARGS = flags.DEFINE_string('task_kwargs', '{}', 'Task options over the run\'s, as suite.load\'s task_kwargs in JSON, e.g. \'{"noise": {"q": 0.05}, "perturbation_force": 1.0}\'.')
 _HAND_ORIENTATION = flags.DEFINE_string('hand_orientation', None, 'How the hand is mounted, over the run\'s: up, sideways (palm vertical), down, random (each episode), or its turn in the world as JSON, a rotation matrix or a unit quaternion (w, x, y, z).')
+_RANDOMIZATION = flags.DEFINE_enum('randomization', None, ['none', 'train', 'held_out'], 'Physics drawn each episode (dmgait.randomization), over the run\'s.')
 _JSON = flags.DEFINE_bool('json', False, 'Print one JSON object instead of a table.')
 _VIDEO = flags.DEFINE_string('video', None, 'Write the first episode as an mp4 here.')
 _VIDEO_SECONDS = flags.DEFINE_float('video_seconds', 30.0, 'Longest video, in simulated seconds.')
@@ -49,7 +50,8 @@ def main(argv):
         _RUN.value, _EPISODES.value, _SEED.value, task=_TASK.value,
         checkpoint=_CHECKPOINT.value, init=_INIT.value,
         video_seconds=_VIDEO_SECONDS.value if _VIDEO.value else 0.0, camera=_CAMERA.value,
-        **cli.hand_orientation(_HAND_ORIENTATION.value, cli.task_kwargs(_TASK_KWARGS.value)))
+        **cli.randomization(_RANDOMIZATION.value, cli.hand_orientation(
+            _HAND_ORIENTATION.value, cli.task_kwargs(_TASK_KWARGS.value))))
   except (checkpoints.CheckpointError, ValueError) as e:
     cli.fail(e)
   if _VIDEO.value:

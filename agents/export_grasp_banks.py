@@ -2,9 +2,10 @@
 
     python agents/export_grasp_banks.py [--out dmgait/grasps]
 
-One bank for each registered task's default options (what `suite.load` uses)
-and one for its training options (`loading.TRAINING_TASK_KWARGS`, what
-`run_ppo.py` uses), taken from the cache or built there first. The directory is
+For each registered task, the bank of its default options (what `suite.load`
+uses), of its training options (`loading.TRAINING_TASK_KWARGS`, what
+`run_ppo.py` uses) and of training over random hand orientations
+(`--hand_orientation random`), taken from the cache or built there first. The directory is
 emptied of other banks: it holds exactly these.
 """
 
@@ -21,10 +22,11 @@ _OUT = flags.DEFINE_string('out', str(grasp_bank.shipped_dir()), 'Directory to w
 
 
 def shipped_options():
-  """(task, task options) of every bank that ships: each SGS task's defaults and training's."""
+  """(task, task options) of every bank that ships."""
   from dmgait import suite  # pylint: disable=g-import-not-at-top
   return [(task, options) for _, task in suite.ALL_TASKS
-          for options in ({}, loading.training_task_kwargs({}))]
+          for options in ({}, loading.training_task_kwargs({}),
+                          loading.training_task_kwargs(dict(hand_orientation='random')))]
 
 
 def bank_of(task, task_kwargs):
@@ -50,7 +52,8 @@ def main(argv):
     name, key, bank = bank_of(task, task_kwargs)
     grasp_bank.save(out / name, key, bank)
     written.add(name)
-    print(f'{task:24s} {"training" if task_kwargs else "default":8s} {name}')
+    what = task_kwargs.get('hand_orientation', 'default') if task_kwargs else 'default'
+    print(f'{task:24s} {what if what != "up" else "training":8s} {name}')
   for stale in set(p.name for p in out.glob('*.npz')) - written:
     (out / stale).unlink()
   print(f'{len(written)} banks in {out}')

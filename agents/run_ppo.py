@@ -23,6 +23,7 @@ from dmgait.policies import inputs
 _TASK = flags.DEFINE_string('task', 'gait_sphere_z', 'Task of the hand domain.')
 _TASK_KWARGS = flags.DEFINE_string('task_kwargs', '{}', 'The task\'s options, as suite.load\'s task_kwargs in JSON, e.g. \'{"init": "fixed"}\'; training\'s own defaults are agents.ppo.loading.TRAINING_TASK_KWARGS.')
 _HAND_ORIENTATION = flags.DEFINE_string('hand_orientation', None, 'How the hand is mounted: up, sideways (palm vertical), down, random (each episode), or its turn in the world as JSON, a rotation matrix or a unit quaternion (w, x, y, z); default the --task_kwargs\' (up).')
+_RANDOMIZATION = flags.DEFINE_enum('randomization', None, ['none', 'train', 'held_out'], 'Physics drawn each episode (dmgait.randomization), over the --task_kwargs\' (none); a dict of ranges goes in --task_kwargs.')
 _NUM_STEPS = flags.DEFINE_integer('num_steps', 5_000_000, 'Environment steps to train for, in all; with --resume, default the run\'s own.')
 _NUM_WORKERS = flags.DEFINE_integer('num_workers', os.cpu_count(), 'Ray workers collecting experience.')
 _SEED = flags.DEFINE_integer('seed', 0, 'Seed of the networks, the workers and their episodes.')
@@ -46,14 +47,15 @@ def main(argv):
   run_dir = pathlib.Path(_RUN_DIR.value or f'runs/{_TASK.value}')
   cli.check_counts(num_steps=_NUM_STEPS.value, num_workers=_NUM_WORKERS.value,
                    checkpoint_every=_CHECKPOINT_EVERY.value)
-  if _RESUME.value and _HAND_ORIENTATION.value is not None:
-    cli.fail('--hand_orientation is the run\'s own on --resume (config.json records it)')
+  for given in (_HAND_ORIENTATION, _RANDOMIZATION):
+    if _RESUME.value and given.value is not None:
+      cli.fail(f'--{given.name} is the run\'s own on --resume (config.json records it)')
   try:
     if _RESUME.value:
       run = training.resume(run_dir, _NUM_STEPS.value if flags.FLAGS['num_steps'].present else None)
     else:
-      task_kwargs = cli.hand_orientation(_HAND_ORIENTATION.value,
-                                         cli.task_kwargs(_TASK_KWARGS.value))
+      task_kwargs = cli.randomization(_RANDOMIZATION.value, cli.hand_orientation(
+          _HAND_ORIENTATION.value, cli.task_kwargs(_TASK_KWARGS.value)))
       run = training.new(run_dir, _TASK.value, task_kwargs, _SEED.value,
                          _NUM_STEPS.value, _NUM_WORKERS.value, _INIT_FROM.value)
     builder = training.prepare(run, make_config)

@@ -24,6 +24,7 @@ import numpy as np
 from dmgait import arena as arena_module
 from dmgait import grasp
 from dmgait import hand_orientation as hand_orientation_module
+from dmgait import randomization as randomization_module
 
 R_MAX = 0.5
 PHI_MAX = 0.5
@@ -140,7 +141,7 @@ class Gait(composer.Task):
                observations=DEFAULT_OBSERVATIONS,
                action_scale=ACTION_SCALE, perturbation_force=0.0,
                perturbation_rate=10.0, drop_penalty=0.0, sink_cost=0.0, log_observables=False,
-               physics=None, hand_orientation='up'):
+               physics=None, hand_orientation='up', randomization=None):
     """Builds the task; `dmgait.suite.hand.TaskOptions` checks the options.
 
     Args:
@@ -164,6 +165,8 @@ class Gait(composer.Task):
       hand_orientation: how the hand is mounted (`dmgait.hand_orientation`):
         'up', 'sideways', 'down', 'random' (drawn each episode) or a rotation
         matrix. Turned, the hand holds the object over no table.
+      randomization: the physics drawn each episode (`dmgait.randomization`):
+        None, 'train', 'held_out', or {parameter: [low, high]}.
     """
     self._axis = unit_axis(axis)
     self._axis_components = tuple(self._axis.tolist())
@@ -177,12 +180,16 @@ class Gait(composer.Task):
     self._perturbation_period = 1.0 / float(perturbation_rate)
 
     self._hand_orientation = hand_orientation_module.checked(hand_orientation)
+    self._randomization = randomization_module.checked(randomization)
+    self._latency, self._pending = 0, None  # The episode's action latency, and its action.
     self._arena = arena_module.Arena()
     if self._hand_orientation != 'up':
       self._arena.table.remove()  # Only the fingers may hold what they let go of.
     self._arena.attach(hand)
     self._arena.add_free_entity(obj)
     self._monitor = grasp.GraspMonitor(self._arena, hand, obj)
+    ranges = randomization_module.ranges_of(self._randomization)
+    self._randomizer = randomization_module.Randomizer(hand, obj, ranges) if ranges else None
     self._physics_options = PhysicsOptions.of(physics)
     self._arena.mjcf_model.option.set_attributes(**{
         k: v for k, v in dataclasses.asdict(self._physics_options).items() if k != 'timestep'})
@@ -267,13 +274,28 @@ class Gait(composer.Task):
     """The hand's mounting, as given: a name, 'random', or a rotation matrix (lists)."""
     return self._hand_orientation
 
+  @property
+  def randomization(self):
+    """The physics drawn each episode, as given: None, a name, or {parameter: [low, high]}."""
+    return self._randomization
+
   def initialize_episode(self, physics, random_state):
-    if self._hand_orientation == hand_orientation_module.RANDOM:
-      # Grasps banked palm up, each settled again under the episode's gravity.
-      physics.model.opt.gravity[:] = hand_orientation_module.GRAVITY
-      self._initializer.ensure_bank(physics)
-      physics.model.opt.gravity[:] = hand_orientation_module.gravity(
-          hand_orientation_module.rotation(self._hand_orientation, random_state))
+    random_mounting = self._hand_orientation == hand_orientation_module.RANDOM
+    if random_mounting or self._randomizer is not None:
+      # Grasps banked in the nominal world (palm up, for a random mounting), each
+      # settled again under the episode's gravity and physics.
+      if random_mounting:
+        physics.model.opt.gravity[:] = hand_orientation_module.GRAVITY
+      elif self._hand_orientation != 'up':
+        physics.model.opt.gravity[:] = hand_orientation_module.gravity(
+            hand_orientation_module.rotation(self._hand_orientation, random_state))
+      self._initializer.ensure_bank(physics)  # Before the first draw: under the nominal model.
+      if random_mounting:
+        physics.model.opt.gravity[:] = hand_orientation_module.gravity(
+            hand_orientation_module.rotation(self._hand_orientation, random_state))
+      if self._randomizer is not None:
+        self._latency = self._randomizer(physics, random_state)
+        self._pending = np.zeros(len(self._hand.actuators))
       self._initializer.resettle(physics, random_state)
     else:
       if self._hand_orientation != 'up':  # A bank of grasps settled under this gravity.
@@ -288,6 +310,10 @@ class Gait(composer.Task):
     if action.shape != (len(self._ctrl_low),):
       raise ValueError(f'Action has shape {action.shape}; expected '
                        f'({len(self._ctrl_low)},), one set-point change per joint.')
+    if self._latency:  # This step applies the last step's action; this one waits.
+      if not np.isfinite(action).all():
+        raise ValueError(f'Action must be finite; got {action}.')
+      action, self._pending = self._pending, action
     # Fifteen numbers: Python floats cost less than numpy calls here, right
     # after the physics, when numpy's machinery is out of the caches.
     setpoints = []

@@ -212,8 +212,9 @@ def _shipped_bank(task_name, task_kwargs, cache):
 
 
 @pytest.mark.parametrize('task_name', [task for _, task in suite.ALL_TASKS])
-def test_every_task_starts_from_its_shipped_bank_by_default_and_in_training(task_name, tmp_path):
-  for options in ({}, loading.training_task_kwargs({})):
+def test_every_task_starts_from_its_shipped_bank_by_default_and_in_training_at_any_orientation(task_name, tmp_path):
+  for options in ({}, loading.training_task_kwargs({}),
+                  loading.training_task_kwargs(dict(hand_orientation='random'))):
     name, shipped = _shipped_bank(task_name, options, tmp_path)
     assert shipped, f'{task_name} {options}: {name} was built; run agents/export_grasp_banks.py'
     assert (grasp_bank.shipped_dir() / name).is_file()

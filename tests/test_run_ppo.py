@@ -32,13 +32,14 @@ def rows(run_dir):
     return list(csv.DictReader(f))
 
 
-@pytest.mark.parametrize('workers,init,task', [(1, 'fixed', 'gait_sphere_x'),
-                                               (2, 'sgs', 'gait_sphere_z')])
-def test_smoke_run_writes_metrics_checkpoints_and_plot(tmp_path, workers, init, task):
+@pytest.mark.parametrize('workers,init,task,randomization', [
+    (1, 'fixed', 'gait_sphere_x', None), (2, 'sgs', 'gait_sphere_z', 'train')])
+def test_smoke_run_writes_metrics_checkpoints_and_plot(tmp_path, workers, init, task,
+                                                      randomization):
   run_dir = tmp_path / 'run'
   result = run('run_ppo.py', '--task', task, '--num_steps', str(1536), '--num_workers',
                str(workers), '--task_kwargs', json.dumps(dict(init=init)), '--run_dir',
-               str(run_dir), *TINY)
+               str(run_dir), *TINY, *(['--randomization', randomization] if randomization else []))
   assert result.returncode == 0, result.stderr[-3000:]
   metrics = rows(run_dir)
   assert [int(r['env_steps']) for r in metrics] == list(
@@ -51,6 +52,7 @@ def test_smoke_run_writes_metrics_checkpoints_and_plot(tmp_path, workers, init, 
   assert (run_dir / 'learning_curve.png').stat().st_size > 1000
   settings = json.loads((run_dir / 'config.json').read_text())
   assert settings['num_workers'] == workers and settings['task_kwargs']['init'] == init
+  assert settings['task_kwargs']['randomization'] == randomization
   # By default the finger-shared policy where the hand's symmetry holds, one MLP elsewhere.
   assert settings['ppo']['finger_shared'] == task.endswith('_z')
   assert settings['task_kwargs']['physics'] == dataclasses.asdict(task_module.PHYSICS)
@@ -77,7 +79,8 @@ def test_resume_reproduces_the_uninterrupted_run(tmp_path, policy_lag):
 
 def test_evaluate_prints_physical_metrics_as_json(trained_run):
   result = run('evaluate.py', '--run', str(trained_run), '--episodes', '2', '--json',
-               '--task_kwargs', json.dumps(dict(noise=dict(q=0.01), perturbation_force=0.5)))
+               '--task_kwargs', json.dumps(dict(noise=dict(q=0.01), perturbation_force=0.5)),
+               '--randomization', 'held_out')
   assert result.returncode == 0, result.stderr[-3000:]
   report = json.loads(result.stdout.strip().splitlines()[-1])
   for key in ('return_mean', 'rotation_rad_median', 'rotation_rad_mean',
@@ -87,6 +90,7 @@ def test_evaluate_prints_physical_metrics_as_json(trained_run):
     assert key in report
   assert report['episodes'] == 2 and len(report['contacts_histogram']) == 6
   assert report['noise'] == dict(q=0.01) and report['perturbation_force'] == 0.5
+  assert report['randomization'] == 'held_out'
   assert len(report['episode_rotation_rad']) == len(report['episode_dropped']) == 2
   assert list(report['rotation_rad_median_by_time']) == ['5', '10', '15', '20', '25', '30']
   assert sum(report['contacts_histogram']) == pytest.approx(1.0, abs=1e-3)
@@ -180,6 +184,10 @@ def test_bad_input_gives_one_line_errors(tmp_path, trained_run):
   one_line_error(run('reorient.py', '--settled_speed', '-1'), '--settled_speed must be > 0')
   one_line_error(run('run_ppo.py', '--resume', '--run_dir', str(trained_run),
                      '--hand_orientation', 'down'), 'is the run\'s own on --resume')
+  one_line_error(run('run_ppo.py', '--resume', '--run_dir', str(trained_run),
+                     '--randomization', 'train'), '--randomization is the run\'s own on --resume')
+  one_line_error(run('run_ppo.py', '--task_kwargs', '{"randomization": {"mass": [1, 2]}}',
+                     '--run_dir', str(tmp_path / 'r')), "Unknown randomization parameters ['mass']")
   assert not (tmp_path / 'l').exists() and not (tmp_path / 'n').exists()  # Before any work.
   # A resumed run keeps the budget it recorded (512 steps, all trained) unless given another.
   done = shutil.copytree(trained_run, tmp_path / 'done')

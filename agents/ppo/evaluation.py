@@ -92,5 +92,6 @@ def evaluate_run(run_dir, episodes, seed, task=None, checkpoint=None, init=None,
                 env_steps_trained=int(saved['env_steps']), **report(summaries),
                 noise=task_kwargs.get('noise', {}),
                 hand_orientation=task_kwargs.get('hand_orientation', 'up'),
+                randomization=task_kwargs.get('randomization'),
                 perturbation_force=task_kwargs.get('perturbation_force', 0.0))
   return result, frames

@@ -12,6 +12,7 @@ from dmgait import hand as hand_module
 from dmgait import hand_orientation as hand_orientation_module
 from dmgait import initializers
 from dmgait import objects
+from dmgait import randomization as randomization_module
 from dmgait import reorientation
 from dmgait import task as task_module
 
@@ -54,6 +55,8 @@ class TaskOptions:
       not reached in `reorientation.GOAL_TIME_LIMIT` or `reorientation.MAX_SUCCESSES`; False.
     hand_orientation: 'up' (the default), 'sideways', 'down', 'random' (each episode), or the
       hand's turn in the world as a rotation matrix or quaternion (`dmgait.hand_orientation`).
+    randomization: the physics drawn each episode: None (nominal, the default), 'train',
+      'held_out', or {parameter: [low, high]} (`dmgait.randomization`).
   """
   init: str = 'sgs'
   observations: tuple = task_module.DEFAULT_OBSERVATIONS
@@ -75,6 +78,7 @@ class TaskOptions:
   settled_speed: float = None
   consecutive: bool = None
   hand_orientation: object = 'up'
+  randomization: object = None
 
   @classmethod
   def of(cls, task_kwargs):
@@ -133,6 +137,7 @@ class TaskOptions:
     object.__setattr__(self, 'physics', task_module.PhysicsOptions.of(self.physics))
     object.__setattr__(self, 'hand_orientation',
                        hand_orientation_module.checked(self.hand_orientation))
+    object.__setattr__(self, 'randomization', randomization_module.checked(self.randomization))
 
 
 TASK_OPTIONS = tuple(field.name for field in dataclasses.fields(TaskOptions))
@@ -172,7 +177,7 @@ def _task_arguments(options):
               perturbation_rate=options.perturbation_rate, drop_penalty=options.drop_penalty,
               sink_cost=options.sink_cost,
               log_observables=options.log_observables, physics=options.physics,
-              hand_orientation=options.hand_orientation)
+              hand_orientation=options.hand_orientation, randomization=options.randomization)
 
 
 def _environment(task, options, time_limit, environment_kwargs):
