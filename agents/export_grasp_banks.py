@@ -2,7 +2,7 @@
 
     python agents/export_grasp_banks.py [--out dmgait/grasps]
 
-For each registered task, the bank of its default options (what `suite.load`
+For each task of the paper's objects, the bank of its default options (what `suite.load`
 uses), of its training options (`loading.TRAINING_TASK_KWARGS`, what
 `run_ppo.py` uses) and of training over random hand orientations
 (`--hand_orientation random`), taken from the cache or built there first. The directory is
@@ -17,14 +17,15 @@ from absl import flags
 
 from agents.ppo import loading
 from dmgait import grasp_bank
+from dmgait import objects
 
 _OUT = flags.DEFINE_string('out', str(grasp_bank.shipped_dir()), 'Directory to write them to.')
 
 
 def shipped_options():
-  """(task, task options) of every bank that ships."""
-  from dmgait import suite  # pylint: disable=g-import-not-at-top
-  return [(task, options) for _, task in suite.ALL_TASKS
+  """(task, task options) of every bank that ships: the reorient tasks share the z tasks'."""
+  from dmgait.suite import hand  # pylint: disable=g-import-not-at-top
+  return [(f'gait_{shape}_{axis}', options) for shape in objects.SHAPES for axis in hand.AXES
           for options in ({}, loading.training_task_kwargs({}),
                           loading.training_task_kwargs(dict(hand_orientation='random')))]
 

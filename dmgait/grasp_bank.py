@@ -6,10 +6,11 @@ is rebuilt, and a file that cannot be read is rebuilt with a warning. Writes go
 to a temporary file that is renamed into place, so a reader never sees half a
 bank and an interrupted build leaves the old file intact.
 
-The banks of every registered task's default and training options (palm up,
-and over random hand orientations) ship with the package (`shipped_dir`, written by `agents/export_grasp_banks.py`), so a
-first `suite.load` starts at once; one whose key no longer matches (another
-MuJoCo, a changed model) is passed over and built into the cache as any other.
+The banks of the paper's objects' tasks, under their default and training
+options (palm up, and over random hand orientations), ship with the package
+(`shipped_dir`, written by `agents/export_grasp_banks.py`), so a first
+`suite.load` starts at once; one whose key no longer matches (another MuJoCo,
+a changed model) is passed over and built into the cache as any other.
 """
 
 import fcntl

@@ -23,12 +23,14 @@ def _rollout(env, seed):
 
 
 SHAPES = ('sphere', 'cylinder', 'cube', 'icosahedron', 'dodecahedron')
+HELD_OUT = ('box_175', 'ellipsoid_egg', 'capsule_20', 'frustum', 'hull_100', 'hull_101')
 
 
-def test_all_tasks_are_every_object_and_axis_and_its_reorientation():
+def test_all_tasks_are_every_object_and_axis_its_reorientation_and_the_held_out_shapes():
   names = {task for _, task in suite.ALL_TASKS}
   assert names == ({f'gait_{shape}_{axis}' for shape in SHAPES for axis in 'xyz'}
-                   | {f'reorient_{shape}' for shape in SHAPES})
+                   | {f'reorient_{shape}' for shape in SHAPES}
+                   | {f'gait_{shape}_z' for shape in HELD_OUT})
   assert {domain for domain, _ in suite.ALL_TASKS} == {'hand'}
 
 

@@ -192,7 +192,7 @@ def gait(shape, axis, environment_kwargs=None, **task_kwargs):
   """Builds the environment that turns `shape` about `axis` (any unit 3-vector).
 
   Args:
-    shape: one of `objects.SHAPES`.
+    shape: one of `objects.ALL_SHAPES`.
     axis: the rotation axis k in the hand frame.
     environment_kwargs: keyword arguments of `composer.Environment`.
     **task_kwargs: the fields of `TaskOptions`.
@@ -251,3 +251,7 @@ for _shape in objects.SHAPES:
   for _axis in AXES:
     _register(_shape, _axis)
   _register_reorient(_shape)
+# The held-out novel shapes, about z: what a policy is judged on and never trained on.
+HELD_OUT_TASKS = tuple(f'gait_{shape}_z' for shape in objects.HELD_OUT)
+for _shape in objects.HELD_OUT:
+  _register(_shape, 'z')
