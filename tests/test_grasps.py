@@ -212,8 +212,7 @@ def _shipped_bank(task_name, task_kwargs, cache):
   return name, not os.listdir(cache)
 
 
-@pytest.mark.parametrize('task_name', [task for _, task in suite.ALL_TASKS
-                                       if task not in hand.HELD_OUT_TASKS])
+@pytest.mark.parametrize('task_name', hand.PAPER_TASKS)
 def test_every_task_starts_from_its_shipped_bank_by_default_and_in_training_at_any_orientation(task_name, tmp_path):
   for options in ({}, loading.training_task_kwargs({}),
                   loading.training_task_kwargs(dict(hand_orientation='random'))):

@@ -5,8 +5,12 @@ import pytest
 
 from dm_control import mjcf
 
+from agents.ppo import collection
+from agents.ppo import config as config_module
 from dmgait import objects
 from dmgait import suite
+from dmgait.suite import hand
+from tests import test_faults
 
 
 def test_novel_shapes_split_into_training_and_held_out():
@@ -49,3 +53,38 @@ def test_the_fingertips_hold_each_held_out_shape_from_sgs(make_env, shape):
         break
     held += not env.task.grasp_state.dropped
   assert held >= 2, shape
+
+
+def test_the_training_shapes_task_draws_a_shape_each_episode_from_its_seed(make_env):
+  def shapes_and_starts(seed):
+    env = make_env('gait_training_shapes_z', random=seed)
+    drawn = []
+    for _ in range(24):
+      timestep = env.reset()
+      assert env.task.object.shape == env.shape
+      drawn.append((env.shape, timestep.observation['hand/joint_positions'].copy()))
+    return drawn
+
+  first, again = shapes_and_starts(3), shapes_and_starts(3)
+  names = [shape for shape, _ in first]
+  assert len(set(names)) >= 8 and set(names) <= set(hand.TRAINING_SHAPES)
+  assert not set(names) & set(objects.HELD_OUT)
+  assert names == [shape for shape, _ in again]
+  for (_, a), (_, b) in zip(first, again):
+    np.testing.assert_array_equal(a, b)
+
+
+def test_a_worker_collects_the_same_segment_of_the_mixture_from_the_same_seeds():
+  config = config_module.PPOConfig(unroll_length=120, hidden_sizes=(16, 16),
+                                   training_episode_seconds=1.0)
+  worker = collection.Worker('gait_training_shapes_z', dict(bank_size=12), config, seed=0,
+                             index=0)
+  variables = test_faults._variables(config)  # pylint: disable=protected-access
+  segments = [worker.collect(variables, iteration)['segment'] for iteration in (0, 1, 0)]
+  np.testing.assert_array_equal(segments[0]['observation'], segments[2]['observation'])
+  assert not np.array_equal(segments[0]['observation'], segments[1]['observation'])
+
+
+def test_a_mixture_refuses_the_objects_own_observables():
+  with pytest.raises(ValueError, match='log_observables: not an option of a mixture'):
+    suite.load('hand', 'gait_training_shapes_z', task_kwargs=dict(log_observables=True))

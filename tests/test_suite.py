@@ -26,11 +26,11 @@ SHAPES = ('sphere', 'cylinder', 'cube', 'icosahedron', 'dodecahedron')
 HELD_OUT = ('box_175', 'ellipsoid_egg', 'capsule_20', 'frustum', 'hull_100', 'hull_101')
 
 
-def test_all_tasks_are_every_object_and_axis_its_reorientation_and_the_held_out_shapes():
+def test_all_tasks_are_every_object_and_axis_its_reorientation_and_the_novel_shapes():
   names = {task for _, task in suite.ALL_TASKS}
   assert names == ({f'gait_{shape}_{axis}' for shape in SHAPES for axis in 'xyz'}
                    | {f'reorient_{shape}' for shape in SHAPES}
-                   | {f'gait_{shape}_z' for shape in HELD_OUT})
+                   | {f'gait_{shape}_z' for shape in HELD_OUT} | {'gait_training_shapes_z'})
   assert {domain for domain, _ in suite.ALL_TASKS} == {'hand'}
 
 

@@ -11,6 +11,7 @@ from dmgait import environment
 from dmgait import hand as hand_module
 from dmgait import hand_orientation as hand_orientation_module
 from dmgait import initializers
+from dmgait import mixture as mixture_module
 from dmgait import objects
 from dmgait import randomization as randomization_module
 from dmgait import reorientation
@@ -229,6 +230,25 @@ def reorient(shape, environment_kwargs=None, **task_kwargs):
   return _environment(task, options, time_limit, environment_kwargs)
 
 
+def mixture(shapes, axis, environment_kwargs=None, **task_kwargs):
+  """Builds one environment over `shapes` about `axis`: each episode a shape drawn anew.
+
+  Arguments as `gait`'s; the episodes' shapes and all else flow from `random`
+  (`dmgait.mixture`).
+
+  Raises:
+    ValueError: an unknown option or a bad value, saying what is allowed.
+  """
+  options = TaskOptions.of(task_kwargs)
+  if options.log_observables:
+    raise ValueError('log_observables: not an option of a mixture of shapes, whose objects\' '
+                     'observables are named by their shapes.')
+  state = mixture_module.random_state_of(options.random)
+  environments = [gait(shape, axis, environment_kwargs, **dict(task_kwargs, random=state))
+                  for shape in shapes]
+  return mixture_module.ShapeMixture(environments, shapes, state)
+
+
 def _register(shape, axis_name):
   def make(environment_kwargs=None, **task_kwargs):
     return gait(shape, AXES[axis_name], environment_kwargs=environment_kwargs,
@@ -251,6 +271,23 @@ for _shape in objects.SHAPES:
   for _axis in AXES:
     _register(_shape, _axis)
   _register_reorient(_shape)
+# The tasks of the paper's objects, whose grasp banks ship with the package.
+PAPER_TASKS = tuple(f'gait_{shape}_{axis}' for shape in objects.SHAPES for axis in AXES) + tuple(
+    f'reorient_{shape}' for shape in objects.SHAPES)
+
+
+def _register_training_shapes():
+  def make(environment_kwargs=None, **task_kwargs):
+    return mixture(TRAINING_SHAPES, AXES['z'], environment_kwargs=environment_kwargs,
+                   **task_kwargs)
+  make.__name__ = 'gait_training_shapes_z'
+  make.__doc__ = 'Turn a shape drawn each episode from TRAINING_SHAPES about the hand\'s z axis.'
+  SUITE.add('z_axis')(make)
+
+
+# The shapes a generalist trains on: the paper's five and the novel ones not held out.
+TRAINING_SHAPES = objects.SHAPES + objects.TRAINING
+_register_training_shapes()
 # The held-out novel shapes, about z: what a policy is judged on and never trained on.
 HELD_OUT_TASKS = tuple(f'gait_{shape}_z' for shape in objects.HELD_OUT)
 for _shape in objects.HELD_OUT:
