@@ -8,19 +8,20 @@ resets the mixture is the environment of the episode's shape: its `task`,
 `physics` and the rest.
 """
 
-import dm_env
 import numpy as np
 
+from dmgait import wrappers
 
-class ShapeMixture(dm_env.Environment):
+
+class ShapeMixture(wrappers.EnvironmentWrapper):
   """Episodes of a shape drawn uniformly from `environments` at each reset."""
 
   def __init__(self, environments, names, random_state):
     specs = [env.observation_spec() for env in environments]
     if any(spec != specs[0] for spec in specs):
       raise ValueError('Every shape of a mixture must have the same observations.')
+    super().__init__(environments[0])  # Until the first reset draws one.
     self._environments, self.names = list(environments), tuple(names)
-    self._current = self._environments[0]
     self.shape = self.names[0]
     self.random_state = random_state
 
@@ -41,36 +42,16 @@ class ShapeMixture(dm_env.Environment):
   @property
   def env(self):
     """The environment of the episode's shape, as a wrapper's `env` is."""
-    return self._current
+    return self._environment
 
   def reset(self):
     index = self.random_state.randint(len(self._environments))
-    self._current, self.shape = self._environments[index], self.names[index]
-    return self._current.reset()
-
-  def step(self, action):
-    return self._current.step(action)
-
-  def observation_spec(self):
-    return self._current.observation_spec()
-
-  def action_spec(self):
-    return self._current.action_spec()
-
-  def reward_spec(self):
-    return self._current.reward_spec()
-
-  def discount_spec(self):
-    return self._current.discount_spec()
+    self._environment, self.shape = self._environments[index], self.names[index]
+    return self._environment.reset()
 
   def close(self):
     for environment in self._environments:
       environment.close()
-
-  def __getattr__(self, name):
-    if name.startswith('__') or name in ('_current', '_state', '_environments'):
-      raise AttributeError(name)
-    return getattr(self._current, name)
 
 
 def random_state_of(seed):
