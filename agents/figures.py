@@ -1,6 +1,6 @@
 """The paper's figures, regenerated from the committed runs.
 
-    python agents/figures.py fig6|fig7|fig8|fig9|orientation|reorientation|seeds
+    python agents/figures.py fig6|fig7|fig8|fig9|orientation|randomization|reorientation|seeds
 
 fig6: learning curves of the axis policies, as the paper's Fig. 6: episode
 return (top) and radians turned per episode (bottom) against environment
@@ -38,6 +38,11 @@ orientations) with the hand turned about its x axis by each of `--tilts`
 degrees, from SGS grasps settled under that gravity: median radians per 30 s
 and drop rate against the tilt, `--episodes` a tilt.
 
+randomization: every z gait (`runs/gait_<object>_z`, trained nominal, and
+`runs/randomized/gait_<object>_z`, trained under `randomization` "train")
+under no randomisation, "train" and "held_out": median radians per 30 s and
+drop rate, `--episodes` a cell.
+
 seeds: each task's seeds (`runs/seeds/<task>/`, and `runs/<task>/` where it
 is one of them) with the interquartile means and stratified-bootstrap
 intervals of rliable (Agarwal et al. 2021), a performance profile, and Fig. 6
@@ -68,14 +73,14 @@ from dmgait import objects
 _RUNS = flags.DEFINE_string('runs', 'runs', 'Where the runs live, one directory per task.')
 _OUT = flags.DEFINE_string('out', 'runs/figures', 'Where the figure and its numbers go.')
 _EPISODES = flags.DEFINE_integer('episodes', 20,
-                                 'fig7, fig8, orientation: episodes per evaluation (a level, a cell).')
+                                 'fig7, fig8, orientation, randomization: episodes per evaluation.')
 _LEVELS = flags.DEFINE_integer('levels', 5, 'fig7: levels of each disturbance, from none to its largest.')
 _SEED = flags.DEFINE_integer('seed', 1000,
-                             'fig7, fig8, orientation: seed of the evaluation episodes, the same for each.')
+                             'fig7, fig8, orientation, randomization: seed of the evaluation episodes.')
 _TILTS = flags.DEFINE_list('tilts', ['0', '30', '60', '90', '135', '180'],
                            'orientation: the hand\'s turns about its x axis, in degrees.')
 _PROCESSES = flags.DEFINE_integer('processes', os.cpu_count(),
-                                  'fig7, fig8, orientation: evaluations run at once.')
+                                  'fig7, fig8, orientation, randomization: evaluations at once.')
 _AXES = (('z', 'finger-gaiting about z'), ('x', 'finger-pivoting about x'))
 # The paper's steps to the click (millions, read off its Fig. 6), by axis and object.
 PAPER_CLICK_M = dict(
@@ -440,6 +445,40 @@ def orientation(runs, out, tilts_deg, episodes, seed, processes):
   return numbers
 
 
+_PHYSICS = (('', 'trained nominal'), ('randomized/', 'trained randomised'))
+
+
+def randomization(runs, out, episodes, seed, processes):
+  """Evaluates and draws the z gaits under each randomisation; returns the numbers."""
+  names = _runs_of(runs, [f'{prefix}gait_{shape}_z' for shape in objects.SHAPES
+                          for prefix, _ in _PHYSICS])
+  if not names:
+    cli.fail(f'no z-axis runs in {runs}: expected gait_<object>_z (and randomized/gait_<object>_z)')
+  by_path = studies.randomization([str(pathlib.Path(runs) / n) for n in names], episodes,
+                                  seed, processes)
+  numbers = dict(episodes=episodes, seed=seed, randomizations=list(studies.RANDOMIZATIONS),
+                 runs=dict(zip(names, by_path.values())))
+  pyplot = _pyplot()
+  figure, panels = pyplot.subplots(1, 2, figsize=(11, 4.5), squeeze=False)
+  width = 0.8 / len(names)
+  for i, name in enumerate(names):
+    for panel, key in zip(panels[0], ('rotation_rad_median', 'drop_rate')):
+      positions = np.arange(len(studies.RANDOMIZATIONS)) + (i - len(names) / 2 + 0.5) * width
+      panel.bar(positions, numbers['runs'][name][key], width, label=name)
+  for panel, label in zip(panels[0], ('median radians / 30 s', 'drop rate')):
+    panel.set_xticks(range(len(studies.RANDOMIZATIONS)), studies.RANDOMIZATIONS)
+    panel.set_ylabel(label)
+    panel.grid(alpha=0.3, axis='y')
+  panels[0][0].legend(fontsize=7)
+  _save(figure, numbers, out, 'randomization')
+  print(f'{"run":28s} ' + ''.join(f'{r:>16s}' for r in studies.RANDOMIZATIONS))
+  for name in names:
+    sweep = numbers['runs'][name]
+    print(f'{name:28s} ' + ''.join(f'{r:9.2f} ({d:4.0%})' for r, d in
+                                   zip(sweep['rotation_rad_median'], sweep['drop_rate'])))
+  return numbers
+
+
 def _ablation(runs, number):
   """Ablation `number`'s trained stages: (task, rows, settings, offset) each, first to last.
 
@@ -712,7 +751,8 @@ def seeds_table(numbers):
 
 
 def main(argv):
-  commands = ('fig6', 'fig7', 'fig8', 'fig9', 'orientation', 'reorientation', 'seeds')
+  commands = ('fig6', 'fig7', 'fig8', 'fig9', 'orientation', 'randomization', 'reorientation',
+              'seeds')
   if len(argv) != 2 or argv[1] not in commands:
     cli.fail(f'usage: python agents/figures.py {"|".join(commands)}')
   name = argv[1]
@@ -724,6 +764,8 @@ def main(argv):
     fig8(_RUNS.value, _OUT.value, _EPISODES.value, _SEED.value, _PROCESSES.value)
   elif name == 'fig9':
     fig9(_RUNS.value, _OUT.value)
+  elif name == 'randomization':
+    randomization(_RUNS.value, _OUT.value, _EPISODES.value, _SEED.value, _PROCESSES.value)
   elif name == 'orientation':
     orientation(_RUNS.value, _OUT.value, _TILTS.value, _EPISODES.value, _SEED.value,
                 _PROCESSES.value)

@@ -191,6 +191,29 @@ def test_orientation_evaluates_both_mountings_of_a_policy_as_evaluate_does(tmp_p
     refused = _figures('orientation', '--runs', str(runs), '--out', str(out), '--tilts', tilts)
     assert refused.returncode == 2 and '--tilts must be degrees in [0, 180]' in refused.stderr
 
+
+def test_randomization_evaluates_each_policy_under_each_range_as_evaluate_does(tmp_path):
+  runs = _linked_runs(tmp_path, 'gait_cube_z', 'randomized/gait_cube_z')
+  out = tmp_path / 'figures'
+  result = _figures('randomization', '--runs', str(runs), '--out', str(out), '--episodes', '1',
+                    '--processes', '2')
+  assert result.returncode == 0, result.stderr[-2000:]
+  numbers = json.loads((out / 'randomization.json').read_text())
+  assert list(numbers['runs']) == ['gait_cube_z', 'randomized/gait_cube_z']
+  assert numbers['randomizations'] == ['none', 'train', 'held_out']
+  evaluated = subprocess.run(
+      [sys.executable, os.path.join(ROOT, 'agents', 'evaluate.py'), '--run',
+       str(runs / 'randomized/gait_cube_z'), '--episodes', '1', '--randomization', 'held_out',
+       '--json'],
+      capture_output=True, text=True, cwd=ROOT, env=dict(os.environ, PYTHONWARNINGS='ignore'))
+  assert evaluated.returncode == 0, evaluated.stderr[-2000:]
+  randomized = numbers['runs']['randomized/gait_cube_z']['rotation_rad_median']
+  assert randomized[2] == json.loads(evaluated.stdout)['rotation_rad_median']
+  assert len(set(randomized)) == 3  # Each range draws other physics.
+  assert (out / 'randomization.png').stat().st_size > 10000
+  refused = _figures('randomization', '--runs', str(tmp_path / 'none'), '--out', str(out))
+  assert refused.returncode == 2 and 'no z-axis runs in' in refused.stderr
+
 def _copy_run(source, target, observations=None, **settings):
   """A run's metrics and config (changed by `settings`, and its observations) copied to `target`."""
   target.mkdir(parents=True)

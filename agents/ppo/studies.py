@@ -160,3 +160,22 @@ def orientation(runs, tilts_deg, episodes, seed, processes):
     sweep = [next(results) for _ in tilts_deg]
     numbers[run] = dict(tilts_deg=list(tilts_deg), **{k: [r[k] for r in sweep] for k in KEPT})
   return numbers
+
+
+RANDOMIZATIONS = ('none', 'train', 'held_out')
+
+
+def randomization(runs, episodes, seed, processes):
+  """The randomisation figure's numbers: each run under each of `RANDOMIZATIONS`.
+
+  Returns {run: kept numbers, each a list over `RANDOMIZATIONS`}.
+  """
+  evaluations = [dict(run_dir=run, randomization=None if name == 'none' else name)
+                 for run in runs for name in RANDOMIZATIONS]
+  results = iter(evaluate_all(evaluations, episodes, seed, processes))
+  numbers = {}
+  for run in runs:
+    sweep = [next(results) for _ in RANDOMIZATIONS]
+    numbers[run] = dict(randomizations=list(RANDOMIZATIONS),
+                        **{k: [r[k] for r in sweep] for k in KEPT})
+  return numbers
