@@ -22,6 +22,7 @@ from dm_control.composer.variation import variation_broadcaster
 # Each parameter: what it varies, and its least physical value.
 PARAMETERS = {
     'object_mass': ('scale of the object\'s mass, and its inertia with it', 0.0),
+    'object_size': ('scale of the object\'s shape (its inertia as the square)', 0.0),
     'object_friction': ('scale of the sliding friction of the object and the fingertips', 0.0),
     'torsional_friction': ('scale of their torsional friction', 0.0),
     'com_offset': ('offset (m) of the object\'s centre of mass along each axis', None),
@@ -33,7 +34,7 @@ PARAMETERS = {
     'latency': ('control steps an action waits before it is applied, 0 or 1', 0.0),
 }
 
-TRAIN = dict(object_mass=(0.7, 1.3), object_friction=(0.6, 1.4),
+TRAIN = dict(object_mass=(0.7, 1.3), object_size=(0.95, 1.05), object_friction=(0.6, 1.4),
              torsional_friction=(0.5, 1.5), com_offset=(-0.004, 0.004),
              servo_gain=(0.7, 1.3), joint_damping=(0.5, 1.5), torque_limit=(0.8, 1.2),
              joint_friction=(0.0, 0.01), armature=(0.5, 1.5), latency=(0, 1))
@@ -149,9 +150,19 @@ class Randomizer:
     self._variator = variation.PhysicsVariator()
     uniform = lambda name: distributions.Uniform(*self.ranges[name])
     body = mjcf.get_attachment_frame(obj.mjcf_model)
+    mass = size = None
     if 'object_mass' in self.ranges:
-      mass, inertia = _shared(uniform('object_mass'), 2)
-      self._variator.bind_attributes(body, mass=_Scaled(mass), inertia=_Scaled(inertia))
+      mass = _shared(uniform('object_mass'), 2)
+      self._variator.bind_attributes(body, mass=_Scaled(mass[0]))
+    if 'object_size' in self.ranges:  # Its geometry, inertia and bounds, and its mesh.
+      size = _shared(uniform('object_size'), 6)
+      self._variator.bind_attributes(obj.geom, size=_Scaled(size[0]), rbound=_Scaled(size[1]),
+                                     aabb=_Scaled(size[2]))
+    if mass or size:  # At a fixed mass, inertia grows as the square of the size.
+      inertia = (mass[1] if mass else 1.0) * (size[3] * size[4] if size else 1.0)
+      self._variator.bind_attributes(body, inertia=_Scaled(inertia))
+    self._size, self._object = (size[5] if size else None), obj
+    self._nominal = None  # The object's mesh vertices and bounding boxes as compiled.
     if 'com_offset' in self.ranges:
       self._variator.bind_attributes(body, ipos=_Offset(uniform('com_offset')))
     contact_geoms = (obj.geom,) + tuple(hand.fingertips)
@@ -182,4 +193,19 @@ class Randomizer:
   def __call__(self, physics, random_state):
     """Sets this episode's draw on `physics`; returns its action latency (control steps)."""
     self._variator.apply_variations(physics, random_state)
+    if self._size is not None:
+      self._scale_geometry(physics, variation.evaluate(self._size, random_state=random_state))
     return int(self._latency(random_state=random_state))
+
+  def _scale_geometry(self, physics, scale):
+    """Scales what a geom binding does not reach: the mesh and the body's collision tree."""
+    model = physics.model
+    body = self._object.body_id
+    trees = slice(model.body_bvhadr[body], model.body_bvhadr[body] + model.body_bvhnum[body])
+    mesh = physics.bind(self._object.geom).dataid
+    verts = (slice(model.mesh_vertadr[mesh], model.mesh_vertadr[mesh] + model.mesh_vertnum[mesh])
+             if mesh >= 0 else slice(0, 0))
+    if self._nominal is None:
+      self._nominal = model.bvh_aabb[trees].copy(), model.mesh_vert[verts].copy()
+    model.bvh_aabb[trees] = self._nominal[0] * scale
+    model.mesh_vert[verts] = self._nominal[1] * scale

@@ -9,7 +9,7 @@ from dmgait import task as task_module
 
 @pytest.mark.parametrize('call,message', [
     (lambda: suite.load('arm', 'gait_cube_z'), "Unknown domain 'arm'; allowed: hand"),
-    (lambda: suite.load('hand', 'gait_cup_z'), 'allowed: gait_cube_x'),
+    (lambda: suite.load('hand', 'gait_cup_z'), 'allowed: .*gait_cube_x, gait_cube_y, gait_cube_z'),
     (lambda: suite.load('hand', 'gait_cube_z', task_kwargs={'colour': 1}),
      "Unknown task_kwargs \\['colour'\\]; allowed: init"),
     (lambda: suite.load('hand', 'gait_cube_z', task_kwargs={'init': 'palm'}),

@@ -73,6 +73,7 @@ def test_mass_and_centre_of_mass_are_drawn_about_the_nominal_each_episode(make_e
   nominal.reset()
   body = nominal.task.object.body_id
   mass, inertia = nominal.physics.model.body_mass[body], nominal.physics.model.body_inertia[body]
+  size = nominal.physics.bind(nominal.task.object.geom).size.copy()
   env = make_env('gait_cube_z', randomization='train', random=3)
   low, high = randomization.TRAIN['object_mass']
   offset = randomization.TRAIN['com_offset'][1]
@@ -82,7 +83,9 @@ def test_mass_and_centre_of_mass_are_drawn_about_the_nominal_each_episode(make_e
     model = env.physics.model
     ratio = model.body_mass[body] / mass
     assert low <= ratio <= high  # Drawn from the nominal each time: no compounding.
-    np.testing.assert_allclose(model.body_inertia[body], ratio * inertia, rtol=1e-9)
+    (scale,) = set((env.physics.bind(env.task.object.geom).size / size).round(12))
+    assert 0.95 <= scale <= 1.05
+    np.testing.assert_allclose(model.body_inertia[body], ratio * scale ** 2 * inertia, rtol=1e-9)
     assert np.all(np.abs(model.body_ipos[body]) <= offset)
     ratios.append(ratio)
   assert len(set(ratios)) == 12 and np.ptp(ratios) > 0.3 * (high - low)
@@ -133,3 +136,27 @@ def test_bad_randomizations_say_what_is_allowed(value, message):
   with pytest.raises(ValueError, match=message.replace('[', r'\[').replace(']', r'\]')
                      .replace('(', r'\(').replace(')', r'\)')):
     suite.load('hand', 'gait_cube_z', task_kwargs=dict(randomization=value))
+
+
+@pytest.mark.parametrize('task_name', ['gait_cube_z', 'gait_icosahedron_z'])
+def test_a_bigger_object_is_hit_sooner_and_turns_harder(make_env, task_name):
+  """A ray from outside meets a 10 % bigger shape 10 % farther from its centre."""
+  reach, inertia = [], []
+  for ranges in (None, _fixed(object_size=1.1)):
+    env = make_env(task_name, randomization=ranges)
+    env.reset()
+    physics = env.physics
+    body = env.task.object.body_id
+    geom = physics.bind(env.task.object.geom)
+    centre = geom.xpos.copy()
+    hits = []
+    for direction in geom.xmat.reshape(3, 3).T:  # Along the shape's own axes.
+      hit = np.zeros(1, np.int32)
+      far = mujoco.mj_ray(physics.model.ptr, physics.data.ptr, centre + 0.2 * direction,
+                          -direction, np.array([0, 0, 1, 0, 0, 0], np.uint8), 1, -1, hit)
+      assert hit[0] == geom.element_id
+      hits.append(0.2 - far)
+    reach.append(np.array(hits))
+    inertia.append(physics.model.body_inertia[body].copy())
+  np.testing.assert_allclose(reach[1], 1.1 * reach[0], rtol=1e-3)
+  np.testing.assert_allclose(inertia[1], 1.1 ** 2 * inertia[0], rtol=1e-9)

@@ -14,6 +14,7 @@ import pytest
 
 from agents.ppo import loading
 from agents.ppo import run_logs
+from dmgait import randomization as randomization_module
 from dmgait import task as task_module
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -52,7 +53,9 @@ def test_smoke_run_writes_metrics_checkpoints_and_plot(tmp_path, workers, init, 
   assert (run_dir / 'learning_curve.png').stat().st_size > 1000
   settings = json.loads((run_dir / 'config.json').read_text())
   assert settings['num_workers'] == workers and settings['task_kwargs']['init'] == init
-  assert settings['task_kwargs']['randomization'] == randomization
+  # A name is recorded as its ranges: what the run trained on, whatever the names become.
+  assert settings['task_kwargs']['randomization'] == (
+      randomization and {k: list(v) for k, v in randomization_module.NAMED[randomization].items()})
   # By default the finger-shared policy where the hand's symmetry holds, one MLP elsewhere.
   assert settings['ppo']['finger_shared'] == task.endswith('_z')
   assert settings['task_kwargs']['physics'] == dataclasses.asdict(task_module.PHYSICS)

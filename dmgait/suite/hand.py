@@ -147,10 +147,16 @@ UNRECORDED = ('random', 'log_observables', 'cache_dir')
 
 
 def recorded(options):
-  """`options` (a `TaskOptions`) as the JSON a run records; `TaskOptions.of` takes it back."""
+  """`options` (a `TaskOptions`) as the JSON a run records; `TaskOptions.of` takes it back.
+
+  A named randomisation is recorded as its ranges, so that a run keeps what it
+  trained on if the names' ranges change.
+  """
   values = {name: getattr(options, name) for name in TASK_OPTIONS if name not in UNRECORDED}
+  ranges = randomization_module.ranges_of(options.randomization)
   return dict(values, observations=list(options.observations),
-              physics=dataclasses.asdict(options.physics))
+              physics=dataclasses.asdict(options.physics),
+              randomization={k: list(v) for k, v in ranges.items()} or None)
 
 
 def _entities(shape, axis, options):
