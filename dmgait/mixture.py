@@ -5,7 +5,8 @@ one observation spec, that share a single `RandomState`: the draw of the
 episode's shape, and every random choice of its episode, flow from the same
 seed, so reseeding the mixture's `random_state` reseeds them all. Between
 resets the mixture is the environment of the episode's shape: its `task`,
-`physics` and the rest.
+`physics` and the rest. The object's own observables (with `log_observables`),
+named by its shape, are `object/...` here, the same for every shape.
 """
 
 import numpy as np
@@ -17,13 +18,27 @@ class ShapeMixture(wrappers.EnvironmentWrapper):
   """Episodes of a shape drawn uniformly from `environments` at each reset."""
 
   def __init__(self, environments, names, random_state):
-    specs = [env.observation_spec() for env in environments]
-    if any(spec != specs[0] for spec in specs):
+    self._renames = [{key: 'object/' + key[len(name) + 1:] for key in env.observation_spec()
+                      if key.startswith(name + '/')} for env, name in zip(environments, names)]
+    specs = [self._renamed(env.observation_spec(), renames)
+             for env, renames in zip(environments, self._renames)]
+    if any(spec.keys() != specs[0].keys() for spec in specs):
       raise ValueError('Every shape of a mixture must have the same observations.')
+    self._spec = specs[0]
     super().__init__(environments[0])  # Until the first reset draws one.
     self._environments, self.names = list(environments), tuple(names)
-    self.shape = self.names[0]
+    self._index, self.shape = 0, self.names[0]
     self.random_state = random_state
+
+  @staticmethod
+  def _renamed(observation, renames):
+    if not renames:
+      return observation
+    return type(observation)((renames.get(k, k), v) for k, v in observation.items())
+
+  def _timestep(self, timestep):
+    renames = self._renames[self._index]
+    return timestep._replace(observation=self._renamed(timestep.observation, renames))
 
   @property
   def random_state(self):
@@ -45,9 +60,15 @@ class ShapeMixture(wrappers.EnvironmentWrapper):
     return self._environment
 
   def reset(self):
-    index = self.random_state.randint(len(self._environments))
-    self._environment, self.shape = self._environments[index], self.names[index]
-    return self._environment.reset()
+    self._index = self.random_state.randint(len(self._environments))
+    self._environment, self.shape = self._environments[self._index], self.names[self._index]
+    return self._timestep(self._environment.reset())
+
+  def step(self, action):
+    return self._timestep(self._environment.step(action))
+
+  def observation_spec(self):
+    return self._spec
 
   def close(self):
     for environment in self._environments:

@@ -85,6 +85,12 @@ def test_a_worker_collects_the_same_segment_of_the_mixture_from_the_same_seeds()
   assert not np.array_equal(segments[0]['observation'], segments[1]['observation'])
 
 
-def test_a_mixture_refuses_the_objects_own_observables():
-  with pytest.raises(ValueError, match='log_observables: not an option of a mixture'):
-    suite.load('hand', 'gait_training_shapes_z', task_kwargs=dict(log_observables=True))
+def test_a_mixture_names_the_objects_own_observables_alike(make_env):
+  env = make_env('gait_training_shapes_z', log_observables=True)
+  assert {'object/position', 'object/orientation'} <= set(env.observation_spec())
+  for _ in range(4):
+    timestep = env.reset()
+    assert timestep.observation.keys() == env.observation_spec().keys()
+    timestep = env.step(np.zeros(15))
+    np.testing.assert_array_equal(timestep.observation['object/position'],
+                                  env.physics.data.xpos[env.task.object.body_id])

@@ -246,9 +246,6 @@ def mixture(shapes, axis, environment_kwargs=None, **task_kwargs):
     ValueError: an unknown option or a bad value, saying what is allowed.
   """
   options = TaskOptions.of(task_kwargs)
-  if options.log_observables:
-    raise ValueError('log_observables: not an option of a mixture of shapes, whose objects\' '
-                     'observables are named by their shapes.')
   state = mixture_module.random_state_of(options.random)
   environments = [gait(shape, axis, environment_kwargs, **dict(task_kwargs, random=state))
                   for shape in shapes]
