@@ -5,8 +5,10 @@ The draws are `dm_control.composer.variation` distributions, applied by a
 model was compiled with, so that episodes never compound. A scale multiplies
 its nominal value; an offset is added to it. One draw of a scale is shared,
 through a `VariationBroadcaster`, by every attribute it scales (the object's
-mass and inertia; the friction of the object and of the fingertips, since a
-contact takes the larger of its two geoms' coefficients).
+mass and inertia; its size and its geometry, bounds and inertia; the friction
+of the object and of the fingertips, since a contact takes the larger of its
+two geoms' coefficients). A mesh's vertices and the body's collision tree,
+which no binding reaches, are scaled by hand with the size's draw.
 
 Ranges are (low, high) per parameter. `"held_out"` is `"train"` widened to
 1.5 times its half-widths about the same centre, beyond it at both ends (a
@@ -47,7 +49,8 @@ def widened(ranges, factor):
     centre, half = (low + high) / 2, factor * (high - low) / 2
     least = PARAMETERS[name][1]
     wide[name] = (centre - half if least is None else max(least, centre - half), centre + half)
-  wide['latency'] = ranges['latency']  # Whole steps, 0 or 1: already as wide as it goes.
+  if 'latency' in ranges:  # Whole steps, 0 or 1: already as wide as it goes.
+    wide['latency'] = ranges['latency']
   return wide
 
 
