@@ -260,8 +260,9 @@ def test_the_throughput_benchmark_reports_both_settings_and_their_ratio(policy_l
     # The median of each round's ratio, one per round.
     assert len(per_round) == rounds and all(x > 0 for x in per_round)
     assert ratio == pytest.approx(np.median(per_round), abs=0.01)
-    if not label and rounds == 1:
-      assert ratio == pytest.approx(rates[1] / rates[0], abs=0.01)
+    if not label and rounds == 1:  # The rates are printed whole: their ratio within that.
+      assert (rates[1] - 0.5) / (rates[0] + 0.5) - 0.01 <= ratio <= (
+          (rates[1] + 0.5) / (rates[0] - 0.5) + 0.01)
   # The ceiling, the training rate against it, and an iteration's time in parts.
   ceiling = float(re.search(r'ceiling: +(\d+) env steps/s', out).group(1))
   match = re.search(r'training / ceiling = ([\d.]+) \(rounds: ([\d., ]+)\)', out)
