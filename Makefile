@@ -23,10 +23,10 @@ render: $(VENV)/.installed
 	mkdir -p runs/videos
 	$(PYTHON) -m dmgait.render gait_cube_z --out runs/videos/gait_cube_z.mp4
 
-# Four test processes on the two cores: while some wait on a subprocess or Ray's
-# start-up, the others compute; idle processes steal tests from busy ones at the end.
+# Three test processes on the two cores: one waits on a subprocess or Ray's start-up
+# while the others compute; idle processes steal tests from busy ones at the end.
 test: $(VENV)/.installed
-	$(PYTHON) -m pytest -q -n 4 --dist worksteal tests
+	$(PYTHON) -m pytest -q -n 3 --dist worksteal tests
 
 benchmark: $(VENV)/.installed
 	$(PYTHON) -m dmgait.benchmark

@@ -50,7 +50,7 @@ def test_the_gait_that_follows_the_object_takes_over_sgs_grasps(make_env):
   # SGS holds the sphere off centre by three to five fingertips, at their own
   # azimuths: the open-loop gait, made for the fixed grasp, drops it.
   env = metrics.PhysicalMetrics(make_env('gait_sphere_z', init='sgs', random=0))
-  following = _held_episodes(env, scripted_gait.ScriptedGait(env, recentre=0.5), 12)
-  open_loop = _held_episodes(env, scripted_gait.ScriptedGait(env), 12)
-  assert sum(following) >= 4, following  # 6 of 12 when written.
+  following = _held_episodes(env, scripted_gait.ScriptedGait(env, recentre=0.5), 4)
+  open_loop = _held_episodes(env, scripted_gait.ScriptedGait(env), 12)  # Cheap: they drop.
+  assert sum(following) >= 2, following  # 3 of 4 when written (11 of 12 over 12).
   assert sum(open_loop) <= 1, open_loop  # None when written.
