@@ -38,6 +38,8 @@ class ShapeMixture(wrappers.EnvironmentWrapper):
 
   def _timestep(self, timestep):
     renames = self._renames[self._index]
+    if not renames:  # Without log_observables: nothing to rename.
+      return timestep
     return timestep._replace(observation=self._renamed(timestep.observation, renames))
 
   @property

@@ -281,14 +281,13 @@ class Gait(composer.Task):
 
   def initialize_episode(self, physics, random_state):
     random_mounting = self._hand_orientation == hand_orientation_module.RANDOM
-    if random_mounting or self._randomizer is not None:
-      # Grasps banked in the nominal world (palm up, for a random mounting), each
-      # settled again under the episode's gravity and physics.
-      if random_mounting:
-        physics.model.opt.gravity[:] = hand_orientation_module.GRAVITY
-      elif self._hand_orientation != 'up':
-        physics.model.opt.gravity[:] = hand_orientation_module.gravity(
-            hand_orientation_module.rotation(self._hand_orientation, random_state))
+    if self._hand_orientation != 'up':  # The gravity of the bank: palm up for a random mounting.
+      physics.model.opt.gravity[:] = (
+          hand_orientation_module.GRAVITY if random_mounting else hand_orientation_module.gravity(
+              hand_orientation_module.rotation(self._hand_orientation, random_state)))
+    if not random_mounting and self._randomizer is None:
+      self._initializer(physics, random_state)
+    else:  # A banked grasp, settled again under the episode's gravity and physics.
       self._initializer.ensure_bank(physics)  # Before the first draw: under the nominal model.
       if random_mounting:
         physics.model.opt.gravity[:] = hand_orientation_module.gravity(
@@ -297,11 +296,6 @@ class Gait(composer.Task):
         self._latency = self._randomizer(physics, random_state)
         self._pending = np.zeros(len(self._hand.actuators))
       self._initializer.resettle(physics, random_state)
-    else:
-      if self._hand_orientation != 'up':  # A bank of grasps settled under this gravity.
-        physics.model.opt.gravity[:] = hand_orientation_module.gravity(
-            hand_orientation_module.rotation(self._hand_orientation, random_state))
-      self._initializer(physics, random_state)
     self._next_perturbation = 0.0
     self._update_state(physics)
 

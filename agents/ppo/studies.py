@@ -147,19 +147,26 @@ def transfer(runs, tasks, episodes, seed, processes):
   return {run: {task: next(results) for task in tasks} for run in runs}
 
 
+def _sweeps(runs, settings, episodes, seed, processes):
+  """Each run under each of `settings` (task options): {run: kept numbers, each a list}."""
+  evaluations = [dict(run_dir=run, **options) for run in runs for options in settings]
+  results = iter(evaluate_all(evaluations, episodes, seed, processes))
+  numbers = {}
+  for run in runs:
+    sweep = [next(results) for _ in settings]
+    numbers[run] = {k: [r[k] for r in sweep] for k in KEPT}
+  return numbers
+
+
 def orientation(runs, tilts_deg, episodes, seed, processes):
   """The orientation figure's numbers: each run with the hand turned about x by each tilt.
 
   Returns {run: kept numbers, each a list over `tilts_deg`}.
   """
-  turns = [hand_orientation.about_x(math.radians(t)).tolist() for t in tilts_deg]
-  evaluations = [dict(run_dir=run, hand_orientation=turn) for run in runs for turn in turns]
-  results = iter(evaluate_all(evaluations, episodes, seed, processes))
-  numbers = {}
-  for run in runs:
-    sweep = [next(results) for _ in tilts_deg]
-    numbers[run] = dict(tilts_deg=list(tilts_deg), **{k: [r[k] for r in sweep] for k in KEPT})
-  return numbers
+  settings = [dict(hand_orientation=hand_orientation.about_x(math.radians(t)).tolist())
+              for t in tilts_deg]
+  return {run: dict(tilts_deg=list(tilts_deg), **sweep)
+          for run, sweep in _sweeps(runs, settings, episodes, seed, processes).items()}
 
 
 RANDOMIZATIONS = ('none', 'train', 'held_out')
@@ -170,12 +177,6 @@ def randomization(runs, episodes, seed, processes):
 
   Returns {run: kept numbers, each a list over `RANDOMIZATIONS`}.
   """
-  evaluations = [dict(run_dir=run, randomization=None if name == 'none' else name)
-                 for run in runs for name in RANDOMIZATIONS]
-  results = iter(evaluate_all(evaluations, episodes, seed, processes))
-  numbers = {}
-  for run in runs:
-    sweep = [next(results) for _ in RANDOMIZATIONS]
-    numbers[run] = dict(randomizations=list(RANDOMIZATIONS),
-                        **{k: [r[k] for r in sweep] for k in KEPT})
-  return numbers
+  settings = [dict(randomization=None if name == 'none' else name) for name in RANDOMIZATIONS]
+  return {run: dict(randomizations=list(RANDOMIZATIONS), **sweep)
+          for run, sweep in _sweeps(runs, settings, episodes, seed, processes).items()}
